@@ -1,0 +1,1 @@
+"""The built-in players: scripted kickers and keepers, and the learning DQN keeper."""

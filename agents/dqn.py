@@ -1,0 +1,572 @@
+"""The thesis's goalkeeper: deep Q-learning with experience replay and a soft target network.
+
+Read top to bottom, like CleanRL's ``dqn.py``: the config, the network, the keeper's acting,
+learning, and checkpoints.  The defaults are the algorithm the thesis *text* describes (sections
+2.3 and 3.3-3.4), with the numbers of its published code:
+
+* a Q-network with two hidden layers of 10 ReLU units and a linear output, one Q-value per action;
+* experience replay of 500 000 transitions, filled by 4000 uniformly random warm-up steps;
+* then one update every 50 steps on a batch of 16, Adam with learning rate 0.1 (the thesis's
+  alpha), loss the *sum* of squared TD errors (as the published code);
+* a target network, a copy of the Q-network at the start, moved ``tau = 0.001`` towards it after
+  every update and used for the TD target ``r + gamma * max_a Q_target(s', a)``, gamma 0.99;
+* terminal transitions are not bootstrapped (truncated ones are);
+* epsilon-greedy with the published schedule ``epsilon = 1 / (trials / 50 + 10)``, where
+  ``trials`` counts finished training trials (0.1 at the start, 0.05 after 500 trials).
+
+``published_code_defects=True`` reproduces, for comparison, the TD target of the published code,
+which differs from its text in three ways:
+
+1. the target is ``r + gamma * i*`` where ``i* = argmax_a Q_online(s', a)`` is the *index* of the
+   best next action, as a float, instead of its Q-value;
+2. the target network is still soft-updated but never used;
+3. terminal transitions are not masked (the index is added after a goal or a save too).
+
+Options beyond the thesis: Double DQN, n-step returns, gradient clipping, other losses and
+optimisers, a linear epsilon schedule, and mirror augmentation (every transition stored also as
+its left-right reflection).
+
+Speed: a simulator step costs about 10 us and a torch forward call about 100 us, so acting never
+calls torch.  The keeper keeps a numpy copy of the Q-network's weights, refreshed after each
+round of updates, and acts with a numpy forward pass (``np.maximum(x @ W + b, 0)`` per layer).
+Torch runs only inside the updates, once every ``train_every`` steps.
+
+Checkpoints (``save``/``load``) hold only tensors and python primitives, are written atomically
+and restore everything, replay and random state included, so a resumed run continues
+bit-identically.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import os
+import tempfile
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from agents.replay import ReplayBuffer
+from penaltyzoo.agent import AgentContext, BaseAgent
+
+CHECKPOINT_FORMAT = "penaltyzoo-dqn"
+CHECKPOINT_VERSION = 1
+
+OPTIMIZERS = ("adam", "sgd", "rmsprop")
+LOSSES = ("sse", "mse", "huber")
+EPSILON_SCHEDULES = ("published", "linear")
+
+
+# --------------------------------------------------------------------------- config
+
+
+@dataclass(frozen=True)
+class DQNConfig:
+    """Every number of the DQN keeper.  Defaults: the thesis text, with its code's numbers."""
+
+    hidden: tuple[int, ...] = (10, 10)  # widths of the hidden ReLU layers, any depth
+    lr: float = 0.1                     # the thesis's alpha
+    optimizer: str = "adam"             # one of OPTIMIZERS (torch's other defaults)
+    loss: str = "sse"                   # sum of squared errors, as published; or mse, huber
+    huber_delta: float = 1.0            # only for loss="huber"
+    gamma: float = 0.99
+    buffer_size: int = 500_000
+    batch_size: int = 16
+    warmup_steps: int = 4000            # uniformly random actions, no updates, until then
+    train_every: int = 50               # steps between rounds of updates
+    updates_per_train: int = 1          # gradient steps per round
+    tau: float = 0.001                  # soft target update after every gradient step
+    double: bool = False                # Double DQN target
+    n_step: int = 1                     # n-step returns (computed in the replay)
+    grad_clip: float | None = None      # max gradient norm, or None for no clipping
+    epsilon_schedule: str = "published"
+    # published: epsilon = 1 / (trials / epsilon_published_trials + epsilon_published_offset)
+    epsilon_published_trials: float = 50.0
+    epsilon_published_offset: float = 10.0
+    # linear: from epsilon_start to epsilon_end over epsilon_decay_trials finished trials
+    epsilon_start: float = 1.0
+    epsilon_end: float = 0.05
+    epsilon_decay_trials: int = 1000
+    mirror: bool = False                # also store every transition reflected left-right
+    published_code_defects: bool = False  # the published code's TD target (module docstring)
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        hidden = self.hidden
+        if isinstance(hidden, (int, np.integer)):
+            hidden = (hidden,)
+        try:
+            hidden = tuple(hidden)
+        except TypeError:
+            raise ValueError(f"hidden must be a tuple of widths, got {self.hidden!r}") from None
+        if not all(_is_int(h) and h >= 1 for h in hidden):
+            raise ValueError(f"hidden must hold positive integer widths, got {self.hidden!r}")
+        object.__setattr__(self, "hidden", tuple(int(h) for h in hidden))
+
+        def need(ok: bool, name: str, what: str) -> None:
+            if not ok:
+                raise ValueError(f"DQN option {name} must be {what}, got {getattr(self, name)!r}")
+
+        for name in ("lr", "huber_delta", "epsilon_published_trials"):
+            need(_is_real(getattr(self, name)) and getattr(self, name) > 0, name, "> 0")
+        need(_is_real(self.gamma) and 0 <= self.gamma <= 1, "gamma", "in [0, 1]")
+        need(_is_real(self.tau) and 0 < self.tau <= 1, "tau", "in (0, 1]")
+        for name in ("buffer_size", "batch_size", "train_every", "updates_per_train", "n_step",
+                     "epsilon_decay_trials"):
+            need(_is_int(getattr(self, name)) and getattr(self, name) >= 1, name, "an int >= 1")
+        need(_is_int(self.warmup_steps) and self.warmup_steps >= 0, "warmup_steps", "an int >= 0")
+        need(self.n_step <= 255, "n_step", "<= 255")
+        need(
+            self.grad_clip is None or (_is_real(self.grad_clip) and self.grad_clip > 0),
+            "grad_clip", "None or > 0",
+        )
+        for name in ("epsilon_start", "epsilon_end"):
+            need(_is_real(getattr(self, name)) and 0 <= getattr(self, name) <= 1, name, "in [0, 1]")
+        # The published schedule starts at 1 / offset, which must be a probability.
+        need(_is_real(self.epsilon_published_offset) and self.epsilon_published_offset >= 1,
+             "epsilon_published_offset", ">= 1")
+        need(self.optimizer in OPTIMIZERS, "optimizer", f"one of {list(OPTIMIZERS)}")
+        need(self.loss in LOSSES, "loss", f"one of {list(LOSSES)}")
+        need(self.epsilon_schedule in EPSILON_SCHEDULES, "epsilon_schedule",
+             f"one of {list(EPSILON_SCHEDULES)}")
+        for name in ("double", "mirror", "published_code_defects"):
+            need(isinstance(getattr(self, name), bool), name, "True or False")
+        need(not (self.double and self.published_code_defects), "double",
+             "False when published_code_defects is on (the published target has no Double DQN)")
+        # The networks are tiny: a GPU would only add transfer latency to every update.
+        need(self.device == "cpu", "device", "'cpu'")
+
+    @classmethod
+    def check_names(cls, kwargs: Mapping[str, Any]) -> None:
+        """``ValueError`` naming any key that is not a field, and listing the valid ones."""
+        valid = [f.name for f in dataclasses.fields(cls)]
+        unknown = [k for k in kwargs if k not in valid]
+        if unknown:
+            raise ValueError(
+                f"unknown DQN keeper option(s) {', '.join(map(repr, unknown))}; "
+                f"valid options: {', '.join(valid)}"
+            )
+
+    @classmethod
+    def from_kwargs(cls, **kwargs: Any) -> DQNConfig:
+        """A config from keyword arguments; ``ValueError`` names an unknown or invalid one."""
+        cls.check_names(kwargs)
+        return cls(**kwargs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain python values only (tuples as lists), for checkpoints and logs."""
+        d = dataclasses.asdict(self)
+        d["hidden"] = list(self.hidden)
+        return d
+
+
+def _is_int(x: Any) -> bool:
+    return isinstance(x, (int, np.integer)) and not isinstance(x, bool)
+
+
+def _is_real(x: Any) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) and (
+        math.isfinite(x)
+    )
+
+
+# --------------------------------------------------------------------------- the network
+
+
+def build_q_network(obs_dim: int, hidden: tuple[int, ...], n_actions: int) -> nn.Sequential:
+    """An MLP: ReLU after every hidden layer, a linear output with one Q-value per action."""
+    layers: list[nn.Module] = []
+    width = obs_dim
+    for h in hidden:
+        layers += [nn.Linear(width, h), nn.ReLU()]
+        width = h
+    layers.append(nn.Linear(width, n_actions))
+    return nn.Sequential(*layers)
+
+
+def numpy_weights(network: nn.Sequential) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(W, b) of every linear layer, W as (in, out) so that a layer is ``x @ W + b``."""
+    return [
+        (m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
+        for m in network
+        if isinstance(m, nn.Linear)
+    ]
+
+
+def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -> np.ndarray:
+    """The network's output for one observation (or a batch), in numpy: no torch call."""
+    for W, b in weights[:-1]:
+        x = np.maximum(x @ W + b, 0.0)
+    W, b = weights[-1]
+    return x @ W + b
+
+
+# --------------------------------------------------------------------------- the keeper
+
+
+class DQNKeeper(BaseAgent):
+    """The thesis's DQN goalkeeper; keyword arguments are the fields of :class:`DQNConfig`."""
+
+    name = "dqn"
+    role = "keeper"
+
+    def __init__(self, config: DQNConfig | None = None, **kwargs: Any) -> None:
+        super().__init__()
+        DQNConfig.check_names(kwargs)
+        # Keyword arguments override the fields of a given config.
+        base = DQNConfig() if config is None else config
+        self.config = dataclasses.replace(base, **kwargs)
+        self.obs_dim = 0
+        self.n_actions = 0
+        self.steps = 0        # learn() calls while training
+        self.trials = 0       # finished training trials (drive epsilon)
+        self.updates = 0      # gradient steps
+        self.last_loss: float | None = None
+        self.q_network: nn.Sequential | None = None
+        self.target_network: nn.Sequential | None = None
+        self.optimizer: torch.optim.Optimizer | None = None
+        self.replay: ReplayBuffer | None = None
+        self._weights: list[tuple[np.ndarray, np.ndarray]] = []
+        self._online_params: list[nn.Parameter] = []
+        self._target_params: list[nn.Parameter] = []
+
+    # ------------------------------------------------------------------ setup
+
+    def setup(self, context: AgentContext) -> None:
+        """Build the networks, optimiser and replay for the context's spaces; reset counters."""
+        cfg = self.config
+        if not isinstance(context.action_space, gym.spaces.Discrete):
+            raise ValueError(
+                "the DQN keeper needs a discrete keeper action set, got action space "
+                f"{context.action_space}"
+            )
+        if not isinstance(context.observation_space, gym.spaces.Box):
+            raise ValueError(
+                f"the DQN keeper needs a Box observation space, got {context.observation_space}"
+            )
+        n_actions = int(context.action_space.n)
+        mirror_obs = mirror_act = None
+        if cfg.mirror:
+            mirror_obs, mirror_act = context.mirror_observation, context.mirror_action
+            if mirror_obs is None or mirror_act is None:
+                raise ValueError(
+                    "mirror=True needs context.mirror_observation and context.mirror_action; "
+                    "this environment gives none"
+                )
+            if sorted(int(a) for a in mirror_act) != list(range(n_actions)):
+                raise ValueError(
+                    f"context.mirror_action must be a permutation of the {n_actions} actions, "
+                    f"got {mirror_act}"
+                )
+        super().setup(context)  # self.context, self.rng = default_rng(context.seed)
+        self.obs_dim = int(gym.spaces.flatdim(context.observation_space))
+        self.n_actions = n_actions
+        q_network, target_network = self._build_networks(context.seed)
+        replay = ReplayBuffer(
+            cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
+            mirror_observation=mirror_obs, mirror_action=mirror_act,
+        )
+        self._attach(q_network, target_network, self._make_optimizer(q_network), replay)
+        self.steps = self.trials = self.updates = 0
+        self.last_loss = None
+
+    def _build_networks(self, seed: int) -> tuple[nn.Sequential, nn.Sequential]:
+        # Seeded weight init that leaves torch's global RNG as it found it.
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            q_network = build_q_network(self.obs_dim, self.config.hidden, self.n_actions)
+        target_network = copy.deepcopy(q_network)  # starts equal (thesis 3.4)
+        target_network.requires_grad_(False)
+        return q_network, target_network
+
+    def _make_optimizer(self, network: nn.Module) -> torch.optim.Optimizer:
+        # fused/foreach: the same arithmetic in fewer kernel calls (Adam 150 -> 50 us a step).
+        params, lr = network.parameters(), self.config.lr
+        if self.config.optimizer == "adam":
+            return torch.optim.Adam(params, lr=lr, fused=True)
+        if self.config.optimizer == "rmsprop":
+            return torch.optim.RMSprop(params, lr=lr, foreach=True)
+        return torch.optim.SGD(params, lr=lr)
+
+    def _attach(self, q_network, target_network, optimizer, replay) -> None:
+        self.q_network, self.target_network = q_network, target_network
+        self.optimizer, self.replay = optimizer, replay
+        # Cached: Module.parameters() walks the module tree, 10 us a call.
+        self._online_params = list(q_network.parameters())
+        self._target_params = list(target_network.parameters())
+        self._sync_weights()
+
+    def _sync_weights(self) -> None:
+        """Refresh the numpy copy of the Q-network that act() uses."""
+        self._weights = numpy_weights(self.q_network)
+
+    def _require_setup(self) -> None:
+        if self.q_network is None:
+            raise RuntimeError("DQN keeper: setup() was not called")
+
+    # ------------------------------------------------------------------ acting
+
+    @property
+    def epsilon(self) -> float:
+        """The probability of a random action now: 1 in warm-up, 0 when not training."""
+        cfg = self.config
+        if not self.training:
+            return 0.0
+        if self.steps < cfg.warmup_steps:
+            return 1.0
+        if cfg.epsilon_schedule == "published":
+            return 1.0 / (self.trials / cfg.epsilon_published_trials + cfg.epsilon_published_offset)
+        frac = min(1.0, self.trials / cfg.epsilon_decay_trials)
+        return cfg.epsilon_start + frac * (cfg.epsilon_end - cfg.epsilon_start)
+
+    def q_values(self, observation: np.ndarray) -> np.ndarray:
+        """Q(s, .) from the numpy copy of the Q-network."""
+        self._require_setup()
+        x = np.asarray(observation, dtype=np.float32).reshape(-1)
+        return numpy_forward(self._weights, x)
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
+        """Epsilon-greedy while training (uniform in warm-up), greedy after ``train(False)``."""
+        if self.training:
+            if self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon:
+                if self.q_network is None:
+                    self._require_setup()
+                return int(self.rng.integers(self.n_actions))
+        return int(np.argmax(self.q_values(observation)))
+
+    # ------------------------------------------------------------------ learning
+
+    def learn(
+        self,
+        observation: np.ndarray,
+        action: int,
+        reward: float,
+        next_observation: np.ndarray,
+        terminated: bool,
+        truncated: bool,
+    ) -> None:
+        """Store the transition and, every ``train_every`` steps after warm-up, update."""
+        if not self.training:
+            return
+        self._require_setup()
+        action = int(action)
+        if not 0 <= action < self.n_actions:
+            raise ValueError(f"action {action} is not one of the {self.n_actions} keeper actions")
+        self.replay.add(observation, action, reward, next_observation, terminated, truncated)
+        self.steps += 1
+        cfg = self.config
+        if (
+            self.steps >= cfg.warmup_steps
+            and self.steps % cfg.train_every == 0
+            and len(self.replay) > 0
+        ):
+            for _ in range(cfg.updates_per_train):
+                self._update()
+            self._sync_weights()
+
+    def _update(self) -> None:
+        """One gradient step on a sampled batch, then the soft target update."""
+        cfg = self.config
+        obs, actions, rewards, next_obs, terminated, discounts = (
+            torch.from_numpy(a) for a in self.replay.sample(cfg.batch_size)
+        )
+        targets = self._td_targets(rewards, next_obs, terminated, discounts)
+        q = self.q_network(obs).gather(1, actions.unsqueeze(1)).squeeze(1)
+        if cfg.loss == "sse":
+            loss = (q - targets).pow(2).sum()
+        elif cfg.loss == "mse":
+            loss = F.mse_loss(q, targets)
+        else:
+            loss = F.huber_loss(q, targets, delta=cfg.huber_delta)
+
+        for p in self._online_params:  # = optimizer.zero_grad(set_to_none=True), faster
+            p.grad = None
+        loss.backward()
+        if cfg.grad_clip is not None:
+            nn.utils.clip_grad_norm_(self._online_params, cfg.grad_clip)
+        self.optimizer.step()
+        with torch.no_grad():  # target <- target + tau * (online - target)
+            torch._foreach_lerp_(self._target_params, self._online_params, cfg.tau)
+        self.updates += 1
+        self.last_loss = float(loss.item())
+
+    @torch.no_grad()
+    def _td_targets(
+        self,
+        rewards: torch.Tensor,
+        next_obs: torch.Tensor,
+        terminated: torch.Tensor,
+        discounts: torch.Tensor,
+    ) -> torch.Tensor:
+        if self.config.published_code_defects:
+            # The published code: the index of the online network's best next action, as a
+            # float, instead of its value; no target network; no terminal mask.
+            best_index = self.q_network(next_obs).argmax(dim=1).to(rewards.dtype)
+            return rewards + discounts * best_index
+        next_q_target = self.target_network(next_obs)
+        if self.config.double:
+            # Double DQN: the online network chooses, the target network evaluates.
+            best = self.q_network(next_obs).argmax(dim=1, keepdim=True)
+            next_value = next_q_target.gather(1, best).squeeze(1)
+        else:
+            next_value = next_q_target.max(dim=1).values
+        return rewards + discounts * (~terminated).to(rewards.dtype) * next_value
+
+    def td_targets(
+        self,
+        rewards: np.ndarray,
+        next_obs: np.ndarray,
+        terminated: np.ndarray,
+        discounts: np.ndarray,
+    ) -> np.ndarray:
+        """The TD targets of a batch (as the updates compute them), for inspection and tests."""
+        self._require_setup()
+        return self._td_targets(
+            torch.as_tensor(np.asarray(rewards, np.float32)),
+            torch.as_tensor(np.asarray(next_obs, np.float32)),
+            torch.as_tensor(np.asarray(terminated, np.bool_)),
+            torch.as_tensor(np.asarray(discounts, np.float32)),
+        ).numpy()
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        """Count a finished training trial (epsilon decays with these)."""
+        if not self.training:
+            return
+        if self.replay is not None:
+            self.replay.flush()  # an n-step return never runs into the next trial
+        self.trials += 1
+
+    def stats(self) -> dict[str, Any]:
+        """Progress numbers for the runner's progress bar and logs."""
+        return {
+            "epsilon": self.epsilon,
+            "steps": self.steps,
+            "trials": self.trials,
+            "updates": self.updates,
+            "loss": self.last_loss,
+            "replay": 0 if self.replay is None else len(self.replay),
+        }
+
+    # ------------------------------------------------------------------ checkpoints
+
+    def save(self, path: str | Path) -> None:
+        """Write everything needed to resume bit-identically; atomic (tmp file + os.replace)."""
+        self._require_setup()
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        checkpoint = {
+            "format": CHECKPOINT_FORMAT,
+            "version": CHECKPOINT_VERSION,
+            "config": self.config.to_dict(),
+            "obs_dim": self.obs_dim,
+            "n_actions": self.n_actions,
+            "q_network": self.q_network.state_dict(),
+            "target_network": self.target_network.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "replay": self.replay.state_dict(),
+            "rng": self.rng.bit_generator.state,
+            "steps": self.steps,
+            "trials": self.trials,
+            "updates": self.updates,
+            "last_loss": self.last_loss,
+        }
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                torch.save(checkpoint, f)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    def load(self, path: str | Path) -> None:
+        """Restore a :meth:`save` checkpoint into this set-up keeper.
+
+        ``FileNotFoundError`` if there is no file; ``ValueError`` if it is corrupt or not a DQN
+        checkpoint, or if its network (obs_dim, n_actions, hidden), optimiser or replay
+        (buffer_size, n_step, gamma) differ from this keeper's.  Other options (lr, epsilon...)
+        are this keeper's own, so a run may resume with new ones.  Nothing changes on error.
+        """
+        self._require_setup()
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"checkpoint {path} does not exist")
+
+        def corrupt(reason: str) -> ValueError:
+            return ValueError(
+                f"checkpoint {path} is corrupt or not a penaltyzoo DQN checkpoint: {reason}"
+            )
+
+        try:
+            ckpt = torch.load(path, weights_only=True, map_location="cpu")
+        except Exception as err:
+            raise corrupt(f"cannot be read ({type(err).__name__}: {err})") from err
+        if not isinstance(ckpt, dict):
+            raise corrupt(f"holds a {type(ckpt).__name__}, not a dict")
+        if ckpt.get("format") != CHECKPOINT_FORMAT:
+            raise corrupt(f"format tag {ckpt.get('format')!r}, expected {CHECKPOINT_FORMAT!r}")
+        required = ("version", "config", "obs_dim", "n_actions", "q_network", "target_network",
+                    "optimizer", "replay", "rng", "steps", "trials", "updates", "last_loss")
+        missing = [k for k in required if k not in ckpt]
+        if missing:
+            raise corrupt(f"missing {', '.join(missing)}")
+        if ckpt["version"] != CHECKPOINT_VERSION:
+            raise corrupt(f"version {ckpt['version']!r}, this code reads {CHECKPOINT_VERSION}")
+        saved = ckpt["config"]
+        if not isinstance(saved, dict):
+            raise corrupt("config is not a dict")
+
+        # A checkpoint of another shape of keeper: say what differs.
+        cfg = self.config
+        mine = {"obs_dim": self.obs_dim, "n_actions": self.n_actions, "hidden": list(cfg.hidden),
+                "optimizer": cfg.optimizer, "buffer_size": cfg.buffer_size,
+                "n_step": cfg.n_step, "gamma": cfg.gamma}
+        theirs = {"obs_dim": ckpt["obs_dim"], "n_actions": ckpt["n_actions"]}
+        theirs.update({k: saved.get(k) for k in mine if k not in theirs})
+        if isinstance(theirs["hidden"], tuple):
+            theirs["hidden"] = list(theirs["hidden"])
+        differ = [f"{k} {theirs[k]!r} (this keeper: {mine[k]!r})" for k in mine
+                  if theirs[k] != mine[k]]
+        if differ:
+            raise ValueError(f"checkpoint {path} does not fit this keeper: {'; '.join(differ)}")
+
+        # Load into fresh objects first, so a bad checkpoint leaves this keeper untouched.
+        try:
+            q_network, target_network = self._build_networks(0)
+            q_network.load_state_dict(ckpt["q_network"])
+            target_network.load_state_dict(ckpt["target_network"])
+            optimizer = self._make_optimizer(q_network)
+            optimizer.load_state_dict(ckpt["optimizer"])
+            for group in optimizer.param_groups:
+                group["lr"] = cfg.lr  # this keeper's lr, as documented
+            replay = ReplayBuffer(
+                cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
+                mirror_observation=self.replay.mirror_observation,
+                mirror_action=self.replay.mirror_action,
+            )
+            replay.load_state_dict(ckpt["replay"])
+            probe = np.random.default_rng()
+            probe.bit_generator.state = ckpt["rng"]
+            counters = [ckpt[k] for k in ("steps", "trials", "updates")]
+            if not all(_is_int(c) and c >= 0 for c in counters):
+                raise ValueError(f"counters steps/trials/updates are {counters}")
+            last_loss = ckpt["last_loss"]
+            if last_loss is not None and not isinstance(last_loss, float):
+                raise ValueError(f"last_loss is {last_loss!r}")
+        except Exception as err:
+            raise corrupt(f"{type(err).__name__}: {err}") from err
+
+        self._attach(q_network, target_network, optimizer, replay)
+        self.rng.bit_generator.state = ckpt["rng"]  # in place: the replay shares this generator
+        self.steps, self.trials, self.updates = (int(c) for c in counters)
+        self.last_loss = last_loss

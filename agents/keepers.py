@@ -1,0 +1,86 @@
+"""Scripted keepers: the ``oracle`` (the physical limit), ``still`` and ``random``."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from penaltyzoo.agent import AgentContext, BaseAgent
+
+
+class RandomKeeper(BaseAgent):
+    """Uniformly random actions (BaseAgent's default)."""
+
+    name = "random"
+    role = "keeper"
+
+
+class StillKeeper(BaseAgent):
+    """Stays where it is: the ``stay`` action where the set has one; otherwise the two gentlest
+    opposite dashes in turn, which keep it within a few centimetres of its start."""
+
+    name = "still"
+    role = "keeper"
+
+    def setup(self, context: AgentContext) -> None:
+        super().setup(context)
+        actions = context.keeper_actions
+        stay = [i for i, (power, _) in enumerate(actions) if power == 0.0]
+        if stay:
+            self.cycle_actions = [stay[0]]
+        else:
+            gentlest = min(power for power, _ in actions)
+            self.cycle_actions = [i for i, (power, _) in enumerate(actions) if power == gentlest]
+        self.turn = 0
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
+        self.turn += 1
+        return self.cycle_actions[self.turn % len(self.cycle_actions)]
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        self.turn = 0
+
+
+class OracleKeeper(BaseAgent):
+    """Knows the physics and sees the true state (``info["state"]``): each cycle it predicts
+    where the ball's line of travel meets its own line of movement and takes the dash whose
+    noise-free outcome — its position once the residual speed has decayed — lands nearest that
+    point.  Before the kick it holds its ground: it does not know the shot.
+
+    Its save rate against a kicker is the limit for a keeper with these actions; learning keepers
+    are measured against it.
+    """
+
+    name = "oracle"
+    role = "keeper"
+
+    def setup(self, context: AgentContext) -> None:
+        super().setup(context)
+        p = context.preset
+        self.decay = p.player_decay
+        # the y-acceleration each action gives a keeper facing the kicker (noise-free)
+        accels = []
+        for power, direction in context.keeper_actions:
+            mag = min(abs(power) * p.effort * p.dash_power_rate * p.dash_rate(direction),
+                      p.player_accel_max) * np.sign(power)
+            accels.append(mag * np.sin(np.radians(direction)))
+        self.accel_y = np.asarray(accels)
+        self.speed_max = p.player_speed_max
+
+    def target_y(self, state: tuple[float, ...]) -> float | None:
+        bx, by, vx, vy, kx, ky = state[:6]
+        if vx >= 0.0:                  # the ball is at rest or going away: nothing to cover
+            return None
+        return by + vy * (kx - bx) / vx
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
+        state = info["state"]
+        target = self.target_y(state)
+        ky, kvy = state[5], state[7]
+        if target is None:
+            target = ky - kvy * self.decay / (1.0 - self.decay)   # hold: cancel the drift
+        v = np.clip(kvy + self.accel_y, -self.speed_max, self.speed_max)
+        rest = ky + v + v * self.decay / (1.0 - self.decay)
+        return int(np.argmin(np.abs(rest - target)))

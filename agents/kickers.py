@@ -1,0 +1,166 @@
+"""Scripted kickers: the thesis's ``spread`` kicker and its variations.
+
+A kicker chooses one shot per trial.  In the env's ``box`` action set the shot is
+``[angle_deg, power]``; in the ``aim`` set a scripted kicker takes the discrete shot nearest to
+the one it means (see :meth:`ScriptedKicker.shot`).  Angles are positive toward the keeper's
+left (``penaltyzoo.sides``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from penaltyzoo.agent import AgentContext, BaseAgent, make_agent
+
+
+def _pair(value: Sequence[float], name: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be [low, high], got {value!r}") from None
+    if hi < lo:
+        raise ValueError(f"{name} must have low <= high, got [{lo}, {hi}]")
+    return lo, hi
+
+
+def _power(power: float) -> float:
+    if not 0.0 < float(power) <= 100.0:
+        raise ValueError(f"power must be in (0, 100], got {power!r}")
+    return float(power)
+
+
+class ScriptedKicker(BaseAgent):
+    """Base of the scripted kickers: subclasses choose ``(angle_deg, power)`` in ``choose``."""
+
+    role = "kicker"
+
+    def choose(self) -> tuple[float, float]:
+        raise NotImplementedError
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
+        return self.shot(*self.choose())
+
+    def shot(self, angle_deg: float, power: float) -> Any:
+        """The action for a shot in the env's kicker action set."""
+        space = self.context.action_space
+        if isinstance(space, gym.spaces.Discrete):
+            table = np.asarray(self.context.kicker_actions)
+            cost = np.abs(table[:, 0] - angle_deg) + 1e-3 * np.abs(table[:, 1] - power)
+            return int(np.argmin(cost))
+        angle = float(np.clip(angle_deg, space.low[0], space.high[0]))
+        return np.array([angle, min(power, float(space.high[1]))], dtype=np.float32)
+
+
+class SpreadKicker(ScriptedKicker):
+    """The thesis's kicker: power 40 at a uniformly drawn whole-degree angle in ``angle_range``,
+    shifted by ``offset`` degrees (the thesis suspected an uneven spread: offset makes one)."""
+
+    name = "spread"
+
+    def __init__(self, angle_range: Sequence[float] = (-30, 30), power: float = 40.0,
+                 offset: float = 0.0, whole_degrees: bool = True) -> None:
+        super().__init__()
+        self.angle_range = _pair(angle_range, "angle_range")
+        self.power = _power(power)
+        self.offset = float(offset)
+        self.whole_degrees = bool(whole_degrees)
+        lo, hi = self.angle_range
+        self.name = f"spread[{lo:g},{hi:g}]" + (f"{self.offset:+g}" if self.offset else "")
+
+    def choose(self) -> tuple[float, float]:
+        lo, hi = self.angle_range
+        if self.whole_degrees:
+            angle = float(self.rng.integers(int(np.ceil(lo)), int(np.floor(hi)) + 1))
+        else:
+            angle = float(self.rng.uniform(lo, hi))
+        return angle + self.offset, self.power
+
+
+class CornerKicker(ScriptedKicker):
+    """Aims at ``side`` (the keeper's left or right) with ``probability``, else at the other side;
+    the angle is drawn uniformly from ``angle_range`` (magnitudes)."""
+
+    name = "corner"
+
+    def __init__(self, side: str = "left", probability: float = 0.8,
+                 angle_range: Sequence[float] = (15, 30), power: float = 40.0) -> None:
+        super().__init__()
+        if side not in ("left", "right"):
+            raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        if not 0.0 <= float(probability) <= 1.0:
+            raise ValueError(f"probability must be in [0, 1], got {probability!r}")
+        self.side, self.probability = side, float(probability)
+        self.angle_range = _pair(angle_range, "angle_range")
+        if self.angle_range[0] < 0:
+            raise ValueError("corner angle_range holds magnitudes: both ends must be >= 0")
+        self.power = _power(power)
+        self.name = f"corner[{side},{self.probability:g}]"
+
+    def choose(self) -> tuple[float, float]:
+        sign = 1.0 if self.side == "left" else -1.0
+        if self.rng.random() >= self.probability:
+            sign = -sign
+        return sign * float(self.rng.uniform(*self.angle_range)), self.power
+
+
+class FixedKicker(ScriptedKicker):
+    """One shot, every time (for tests and demonstrations)."""
+
+    name = "fixed"
+
+    def __init__(self, angle: float = 0.0, power: float = 40.0) -> None:
+        super().__init__()
+        self.angle, self.power = float(angle), _power(power)
+        self.name = f"fixed[{self.angle:g}]"
+
+    def choose(self) -> tuple[float, float]:
+        return self.angle, self.power
+
+
+class MixtureKicker(BaseAgent):
+    """A weighted mix of other kickers, one drawn per trial.
+
+    ``components``: a list of ``{"spec": name-or-module:Class, "weight": w, **kwargs}``.
+    """
+
+    name = "mixture"
+    role = "kicker"
+
+    def __init__(self, components: Sequence[Mapping[str, Any]] = ()) -> None:
+        super().__init__()
+        if not components:
+            raise ValueError("mixture needs at least one component {spec, weight, ...}")
+        self.members: list[BaseAgent] = []
+        weights = []
+        for i, comp in enumerate(components):
+            comp = dict(comp)
+            if "spec" not in comp:
+                raise ValueError(f"mixture component {i} has no 'spec'")
+            weight = float(comp.pop("weight", 1.0))
+            if weight < 0:
+                raise ValueError(f"mixture component {i}: weight must be >= 0, got {weight}")
+            self.members.append(make_agent(comp.pop("spec"), "kicker", **comp))
+            weights.append(weight)
+        total = sum(weights)
+        if total <= 0:
+            raise ValueError("mixture weights must not all be zero")
+        self.weights = np.asarray(weights) / total
+        self.name = "mixture[" + ",".join(
+            f"{m.name}:{w:.2g}" for m, w in zip(self.members, self.weights, strict=True)) + "]"
+        self.current = 0
+
+    def setup(self, context: AgentContext) -> None:
+        super().setup(context)
+        for i, member in enumerate(self.members):
+            member.setup(AgentContext(**{**context.__dict__, "seed": context.seed * 1000 + i + 1}))
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
+        self.current = int(self.rng.choice(len(self.members), p=self.weights))
+        return self.members[self.current].act(observation, info)
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        self.members[self.current].end_trial(record)

@@ -1,0 +1,177 @@
+"""How fast is a penalty cycle?  Five loops in one run, each timed over ``--steps`` cycles:
+
+a. bare:      the simulator's own pymunk ``Space`` stepped once per cycle, nothing else;
+b. minimal:   the least any use of pymunk needs per cycle: set the two kinematic bodies'
+              velocities, step the space, read their two positions;
+c. simulator: ``Simulator.step`` (rcssserver motion, sweeps, referee), with a new shot and a
+              reset whenever a trial ends;
+d. raw_env:   the AEC ``raw_env`` (kick, keeper cycles, dead steps, resets);
+e. env:       ``penaltyzoo.env()`` (the OrderEnforcingWrapper) driven as an agent loop drives it:
+              ``agent_iter`` / ``last()`` / ``step``, with resets.
+
+Every figure is per keeper cycle (the kick, the dead steps and the resets are counted in the time
+of the loops that have them).  The issue's target is "env step <= 8 bare steps": (e) against (a).
+
+    python benchmarks/env_speed.py --steps 100000
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import time
+
+import numpy as np
+import pymunk
+
+import penaltyzoo
+from penaltyzoo.physics import Simulator
+from penaltyzoo.presets import make_preset
+
+TARGET_RATIO = 8.0
+
+
+def _actions(n: int, n_actions: int, seed: int = 0) -> list[int]:
+    return np.random.default_rng(seed).integers(n_actions, size=n).tolist()
+
+
+def bench_bare(steps: int, preset) -> float:
+    space = Simulator(preset).space
+    dt = preset.cycle_seconds
+    step = space.step
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        step(dt)
+    return time.perf_counter() - t0
+
+
+def bench_minimal(steps: int, preset) -> float:
+    sim = Simulator(preset)
+    space, ball, keeper = sim.space, sim.ball_body, sim.keeper_body
+    dt = preset.cycle_seconds
+    bv, kv = (-0.1, 0.0), (0.0, 0.01)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        ball.velocity = bv
+        keeper.velocity = kv
+        space.step(dt)
+        bx, by = ball.position
+        kx, ky = keeper.position
+    return time.perf_counter() - t0
+
+
+def bench_simulator(steps: int, preset, shots: list[tuple[float, float]]) -> float:
+    sim = Simulator(preset)
+    rng = np.random.default_rng(0)
+    table = penaltyzoo.raw_env().keeper_action_table
+    actions = [table[a] for a in _actions(steps, len(table))]
+    sim.reset(rng)
+    sim.set_shot(*shots[0])
+    trial = 0
+    t0 = time.perf_counter()
+    for power, direction in actions:
+        if sim.step(power, direction):
+            trial += 1
+            sim.reset(rng)
+            sim.set_shot(*shots[trial % len(shots)])
+    return time.perf_counter() - t0
+
+
+def bench_raw_env(steps: int, shots) -> float:
+    env = penaltyzoo.raw_env()
+    actions = _actions(steps, env.action_space(penaltyzoo.KEEPER).n)
+    kicks = [np.array(s, np.float32) for s in shots]
+    env.reset(seed=0)
+    trial, done = 0, 0
+    t0 = time.perf_counter()
+    while done < steps:
+        agent = env.agent_selection
+        if env.terminations[agent] or env.truncations[agent]:
+            env.step(None)
+            if not env.agents:
+                trial += 1
+                env.reset()
+        elif agent == penaltyzoo.KICKER:
+            env.step(kicks[trial % len(kicks)])
+        else:
+            env.step(actions[done])
+            done += 1
+    return time.perf_counter() - t0
+
+
+def bench_env(steps: int, shots) -> float:
+    env = penaltyzoo.env()
+    actions = _actions(steps, env.action_space(penaltyzoo.KEEPER).n)
+    kicks = [np.array(s, np.float32) for s in shots]
+    env.reset(seed=0)
+    trial, done = 0, 0
+    t0 = time.perf_counter()
+    while done < steps:
+        for agent in env.agent_iter():
+            _obs, _reward, terminated, truncated, _info = env.last()
+            if terminated or truncated:
+                action = None
+            elif agent == penaltyzoo.KICKER:
+                action = kicks[trial % len(kicks)]
+            else:
+                action = actions[done]
+                done += 1
+                if done == steps:
+                    env.step(action)
+                    break
+            env.step(action)
+        trial += 1
+        env.reset()
+    return time.perf_counter() - t0
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--steps", type=int, default=100_000, help="cycles per loop")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="time each loop this many times and keep the fastest")
+    args = parser.parse_args(argv)
+    if args.steps < 1 or args.repeat < 1:
+        parser.error("--steps and --repeat must be positive")
+    n = args.steps
+    preset = make_preset("hfo")
+    # the thesis's kicker: power 40 at whole degrees in [-30, 30]
+    shots = [(float(a), 40.0) for a in np.random.default_rng(1).integers(-30, 31, size=64)]
+    loops = {
+        "bare": lambda: bench_bare(n, preset),
+        "minimal": lambda: bench_minimal(n, preset),
+        "simulator": lambda: bench_simulator(n, preset, shots),
+        "raw_env": lambda: bench_raw_env(n, shots),
+        "env": lambda: bench_env(n, shots),
+    }
+    seconds = {name: min(run() for _ in range(args.repeat)) for name, run in loops.items()}
+    us = {name: s / n * 1e6 for name, s in seconds.items()}
+    print(f"penaltyzoo env speed: {n} cycles per loop, best of {args.repeat}; "
+          f"python {platform.python_version()}, pymunk {pymunk.version}")
+    print(f"{'loop':<10} {'steps/s':>12} {'us/step':>9} {'x bare':>8} {'x minimal':>10}")
+    for name in loops:
+        print(f"{name:<10} {n / seconds[name]:>12,.0f} {us[name]:>9.2f} "
+              f"{us[name] / us['bare']:>8.2f} {us[name] / us['minimal']:>10.2f}")
+    ratio = us["env"] / us["bare"]
+    verdict = "PASS" if ratio <= TARGET_RATIO else "MISS"
+    print(f"target: env step <= {TARGET_RATIO:g} bare steps: {ratio:.2f} bare steps -> {verdict}")
+    result = {
+        "steps": n,
+        "repeat": args.repeat,
+        "us_per_step": {k: round(v, 3) for k, v in us.items()},
+        "steps_per_second": {k: round(n / s) for k, s in seconds.items()},
+        "ratio_vs_bare": {k: round(v / us["bare"], 3) for k, v in us.items()},
+        "ratio_vs_minimal": {k: round(v / us["minimal"], 3) for k, v in us.items()},
+        "target": f"env step <= {TARGET_RATIO:g} bare steps",
+        "env_vs_bare": round(ratio, 3),
+        "verdict": verdict,
+    }
+    assert all(math.isfinite(v) for v in us.values())
+    print(json.dumps(result))
+    return result
+
+
+if __name__ == "__main__":
+    main()
