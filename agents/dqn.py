@@ -335,11 +335,12 @@ class DQNKeeper(BaseAgent):
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
         """Epsilon-greedy while training (uniform in warm-up), greedy after ``train(False)``."""
-        if self.training:
-            if self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon:
-                if self.q_network is None:
-                    self._require_setup()
-                return int(self.rng.integers(self.n_actions))
+        if not self.n_actions:
+            self._require_setup()
+        if self.training and (
+            self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon
+        ):
+            return int(self.rng.integers(self.n_actions))
         return int(np.argmax(self.q_values(observation)))
 
     # ------------------------------------------------------------------ learning

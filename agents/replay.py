@@ -82,8 +82,9 @@ class ReplayBuffer:
         truncated: bool,
     ) -> None:
         """Record one step; stores every transition whose n-step return is now complete."""
-        # Copy: the caller may reuse its observation arrays.
-        self._pending.append((np.array(obs, np.float32).reshape(-1), int(action), float(reward)))
+        # Copy: the caller may reuse its observation arrays.  Kept in its own shape (for
+        # mirror_observation) and flattened when written.
+        self._pending.append((np.array(obs, np.float32), int(action), float(reward)))
         if terminated or truncated:
             self._flush(next_obs, bool(terminated))
             return
@@ -91,7 +92,7 @@ class ReplayBuffer:
             self._emit(0, next_obs, False)
             self._pending.pop(0)
         if self._pending:  # kept for flush(); only an n-step buffer gets here
-            self._last_next_obs = np.array(next_obs, np.float32).reshape(-1)
+            self._last_next_obs = np.array(next_obs, np.float32)
 
     def flush(self) -> None:
         """End the episode here: store what is pending as truncated (bootstrapped) transitions.
@@ -127,10 +128,10 @@ class ReplayBuffer:
 
     def _write(self, obs, action, ret, next_obs, terminated, disc) -> None:
         i = self.pos
-        self.obs[i] = obs
+        self.obs[i] = np.reshape(obs, -1)
         self.actions[i] = action
         self.rewards[i] = ret
-        self.next_obs[i] = next_obs
+        self.next_obs[i] = np.reshape(next_obs, -1)
         self.terminated[i] = terminated
         self.discounts[i] = disc
         self.pos = (i + 1) % self.capacity
@@ -178,11 +179,8 @@ class ReplayBuffer:
         )
         state["pending_actions"] = [p[1] for p in self._pending]
         state["pending_rewards"] = [p[2] for p in self._pending]
-        state["last_next_obs"] = (
-            None
-            if self._last_next_obs is None
-            else torch.from_numpy(np.array(self._last_next_obs, np.float32).reshape(-1))
-        )
+        last = self._last_next_obs
+        state["last_next_obs"] = None if last is None else torch.from_numpy(last.copy())
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:

@@ -146,7 +146,12 @@ def main(argv: list[str] | None = None) -> dict:
         "raw_env": lambda: bench_raw_env(n, shots),
         "env": lambda: bench_env(n, shots),
     }
-    seconds = {name: min(run() for _ in range(args.repeat)) for name, run in loops.items()}
+    # round-robin, keeping each loop's fastest run: a burst of load elsewhere on the machine
+    # then slows one run of every loop rather than every run of one loop
+    seconds = {name: math.inf for name in loops}
+    for _ in range(args.repeat):
+        for name, run in loops.items():
+            seconds[name] = min(seconds[name], run())
     us = {name: s / n * 1e6 for name, s in seconds.items()}
     print(f"penaltyzoo env speed: {n} cycles per loop, best of {args.repeat}; "
           f"python {platform.python_version()}, pymunk {pymunk.version}")

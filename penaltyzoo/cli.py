@@ -282,6 +282,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-trials", type=int, default=1500, help="training budget (default 1500)")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=cmd_demo)
+
+    from .league_cli import add_league_parser
+
+    add_league_parser(sub)
     return parser
 
 

@@ -31,6 +31,9 @@ OUTCOMES = ("goal", "save", "parried", "post", "wide", "stopped", "timeout")
 
 _POSTS = 0b1
 _MOVERS = 0b10
+# Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level
+# ``__setattr__`` that pymunk's bodies route every attribute assignment through
+_set_velocity = pymunk.Body.velocity.fset
 
 
 @dataclass(frozen=True)
@@ -84,8 +87,15 @@ class _Uniforms:
 
     def polar(self, max_length: float) -> tuple[float, float]:
         """rcssserver's noise vector: length U(0, max_length), direction U(-pi, pi)."""
-        length = self() * max_length
-        angle = (2.0 * self() - 1.0) * math.pi
+        i = self.i
+        if i + 2 <= len(self.buffer):      # the usual case, without two calls of self()
+            u_length, u_angle = self.buffer[i], self.buffer[i + 1]
+            self.i = i + 2
+        else:
+            u_length = self()
+            u_angle = self()
+        length = u_length * max_length
+        angle = (2.0 * u_angle - 1.0) * math.pi
         return length * math.cos(angle), length * math.sin(angle)
 
 
@@ -263,8 +273,8 @@ class Simulator:
             t_end, event = self._sweep(bv, kv)
         # kinematic bodies: pymunk moves each by velocity * dt, which is one cycle's displacement
         dt = self.dt
-        self.ball_body.velocity = (bv[0] * t_end / dt, bv[1] * t_end / dt)
-        self.keeper_body.velocity = (kv[0] / dt, kv[1] / dt)
+        _set_velocity(self.ball_body, (bv[0] * t_end / dt, bv[1] * t_end / dt))
+        _set_velocity(self.keeper_body, (kv[0] / dt, kv[1] / dt))
         self.space.step(dt)
         self.bx, self.by = self.ball_body.position
         self.kx, self.ky = self.keeper_body.position
