@@ -57,6 +57,12 @@ from torch import nn
 from agents.replay import ReplayBuffer
 from penaltyzoo.agent import AgentContext, BaseAgent
 
+# Subnormal floats: when ReLU units die (the thesis's lr 0.1 kills most of a 10-unit layer),
+# their gradients are exactly zero and Adam's moment estimates decay geometrically into the
+# subnormal range, where x86 arithmetic is ~100x slower (an update took 30 ms instead of 0.3).
+# Flushing them to zero changes no result that matters and keeps the cost flat.
+torch.set_flush_denormal(True)
+
 CHECKPOINT_FORMAT = "penaltyzoo-dqn"
 CHECKPOINT_VERSION = 1
 
@@ -96,6 +102,9 @@ class DQNConfig:
     epsilon_end: float = 0.05
     epsilon_decay_trials: int = 1000
     mirror: bool = False                # also store every transition reflected left-right
+    # Rewards are multiplied by this before they are stored: the thesis's +-500 outcome makes
+    # Q-values of hundreds, which a regression with a small learning rate fits slowly.
+    reward_scale: float = 1.0
     published_code_defects: bool = False  # the published code's TD target (module docstring)
     device: str = "cpu"
 
@@ -115,7 +124,7 @@ class DQNConfig:
             if not ok:
                 raise ValueError(f"DQN option {name} must be {what}, got {getattr(self, name)!r}")
 
-        for name in ("lr", "huber_delta", "epsilon_published_trials"):
+        for name in ("lr", "huber_delta", "epsilon_published_trials", "reward_scale"):
             need(_is_real(getattr(self, name)) and getattr(self, name) > 0, name, "> 0")
         need(_is_real(self.gamma) and 0 <= self.gamma <= 1, "gamma", "in [0, 1]")
         need(_is_real(self.tau) and 0 < self.tau <= 1, "tau", "in (0, 1]")
@@ -267,6 +276,10 @@ class DQNKeeper(BaseAgent):
                     f"got {mirror_act}"
                 )
         super().setup(context)  # self.context, self.rng = default_rng(context.seed)
+        # A network this small gains nothing from intra-op threads and loses up to 15x to their
+        # contention when another process (a parallel experiment's worker) holds the other core.
+        if torch.get_num_threads() > 1:
+            torch.set_num_threads(1)
         self.obs_dim = int(gym.spaces.flatdim(context.observation_space))
         self.n_actions = n_actions
         q_network, target_network = self._build_networks(context.seed)
@@ -361,7 +374,8 @@ class DQNKeeper(BaseAgent):
         action = int(action)
         if not 0 <= action < self.n_actions:
             raise ValueError(f"action {action} is not one of the {self.n_actions} keeper actions")
-        self.replay.add(observation, action, reward, next_observation, terminated, truncated)
+        self.replay.add(observation, action, reward * self.config.reward_scale, next_observation,
+                        terminated, truncated)
         self.steps += 1
         cfg = self.config
         if (

@@ -161,7 +161,11 @@ class ReplayBuffer:
     # ------------------------------------------------------------------ checkpoints
 
     def state_dict(self) -> dict[str, Any]:
-        """The filled part and position, as tensors and python primitives (torch.save-safe)."""
+        """The filled part and position, as tensors and python primitives (torch.save-safe).
+
+        Like a torch ``state_dict`` the tensors share memory with the buffer: save or copy
+        them before adding more.
+        """
         n = self.size
         state: dict[str, Any] = {
             "capacity": self.capacity,
@@ -172,7 +176,8 @@ class ReplayBuffer:
             "size": n,
         }
         for name in _FIELDS:
-            state[name] = torch.from_numpy(getattr(self, name)[:n].copy())
+            # A view, not a copy (a full 500k buffer is 100 MB); torch.save writes just n rows.
+            state[name] = torch.from_numpy(getattr(self, name)[:n])
         k = len(self._pending)
         state["pending_obs"] = torch.from_numpy(
             np.stack([p[0] for p in self._pending]) if k else np.zeros((0, self.obs_dim), "f4")

@@ -34,6 +34,7 @@ from .presets import Preset, make_preset
 from .rewards import KeeperReward
 
 KICKER, KEEPER = "kicker_0", "keeper_0"
+_PLAIN_INTS = (int, np.int64)
 
 
 def _check_number(name: str, value: Any, minimum: float | None = None,
@@ -252,8 +253,12 @@ class raw_env(AECEnv):
 
     def _keeper_index(self, action: Any) -> int:
         n = len(self.keeper_action_table)
+        if type(action) in _PLAIN_INTS and 0 <= action < n:      # the usual case, quickly
+            return int(action)
         try:
-            valid = (not isinstance(action, (bool, np.bool_))) and float(action) == int(action)
+            # float("2") == int("2"): a string is refused by type, not parsed
+            valid = (not isinstance(action, (bool, np.bool_, str, bytes))
+                     and float(action) == int(action))
             index = int(action)
         except (TypeError, ValueError, OverflowError):
             valid = False
@@ -268,7 +273,8 @@ class raw_env(AECEnv):
             n = len(self.kicker_action_table)
             try:
                 index = int(action)
-                valid = float(action) == index and not isinstance(action, (bool, np.bool_))
+                valid = float(action) == index and not isinstance(
+                    action, (bool, np.bool_, str, bytes))
             except (TypeError, ValueError, OverflowError):
                 valid = False
             if not valid or not 0 <= index < n:
@@ -315,8 +321,34 @@ class raw_env(AECEnv):
             self._renderer = None
 
 
+def _forwarded(name: str, checked: bool = True) -> property:
+    def get(self):
+        if checked and not self._has_reset:
+            raise AttributeError(f"{name} cannot be accessed before reset")
+        return getattr(self.env, name)
+
+    return property(get, doc=f"The wrapped env's {name}.")
+
+
+class _OrderEnforcingWrapper(wrappers.OrderEnforcingWrapper):
+    """PettingZoo's OrderEnforcingWrapper with the attributes an agent loop reads every cycle
+    as properties: the same values and the same errors before reset as the wrapper's
+    ``__getattr__``, which costs ~0.6 us a read (a wrapped ``last()`` reads six of them)."""
+
+    agents = _forwarded("agents")
+    agent_selection = _forwarded("agent_selection")
+    terminations = _forwarded("terminations")
+    truncations = _forwarded("truncations")
+    rewards = _forwarded("rewards")
+    infos = _forwarded("infos")
+    _cumulative_rewards = _forwarded("_cumulative_rewards", checked=False)
+
+    def __str__(self) -> str:
+        return str(self.env)
+
+
 def env(**kwargs: Any) -> AECEnv:
     """The penalty environment with PettingZoo's standard safety wrappers."""
     # raw_env validates actions itself (a ValueError naming the valid range), so only the
     # order-enforcing wrapper is needed.
-    return wrappers.OrderEnforcingWrapper(raw_env(**kwargs))
+    return _OrderEnforcingWrapper(raw_env(**kwargs))

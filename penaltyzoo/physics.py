@@ -150,6 +150,11 @@ class Simulator:
             line.filter = pymunk.ShapeFilter(categories=0, mask=0)
         self.space.add(*self.posts, *lines)
         self._post_filter = pymunk.ShapeFilter(mask=_POSTS)
+        # per-cycle constants, computed once (the same expressions as their uses had)
+        self._keeper_y_limit = p.keeper_y_limit
+        self._mouth_x = p.post_radius + p.player_radius
+        self._back_x = -p.goal_depth + p.player_radius
+        self._half_width = p.field_width / 2
         self.rng = None
         self.reset(np.random.default_rng(0))
 
@@ -287,14 +292,14 @@ class Simulator:
 
     def _confine_keeper(self, kv: tuple[float, float]) -> tuple[float, float]:
         """The posts stop a keeper that stands in its goal mouth; the field edges stop it too."""
-        p = self.preset
         kx, ky = self.kx, self.ky
         vx, vy = kv
         ny = ky + vy
-        if kx + vx < p.post_radius + p.player_radius and abs(ny) > p.keeper_y_limit >= abs(ky):
-            vy = math.copysign(p.keeper_y_limit, ny) - ky
-        if kx + vx < -p.goal_depth + p.player_radius:
-            vx = -p.goal_depth + p.player_radius - kx
+        limit = self._keeper_y_limit
+        if kx + vx < self._mouth_x and abs(ny) > limit >= abs(ky):
+            vy = math.copysign(limit, ny) - ky
+        if kx + vx < self._back_x:
+            vx = self._back_x - kx
         return vx, vy
 
     def _sweep(self, bv, kv):
@@ -330,7 +335,7 @@ class Simulator:
             if t < t_end:
                 t_end, event = t, "line"
         elif event is None and not (0.0 <= x1 <= p.field_length
-                                    and abs(y1) <= p.field_width / 2):
+                                    and abs(y1) <= self._half_width):
             event = "out"
         if event == "capture" and p.catch_probability < 1.0 and (
                 self.uniform() >= p.catch_probability):
@@ -368,13 +373,13 @@ class Simulator:
             self.crossing_y = by
             self.outcome = "goal" if abs(by) <= p.goal_limit else self._not_goal("wide")
         elif event == "capture":
-            # a ball caught after the keeper failed to hold it once is still a parry: the
-            # record says which contact decided it was no goal, not the last one
+            # caught after a failed catch (a parry) earlier in the trial: still a parry, so a
+            # trial with a parry is never a save
             self.outcome = "parried" if self.touched else "save"
             self.touched = True
             self.crossing_y = self._extrapolate()
         elif event == "out" or not (-p.goal_depth <= bx <= p.field_length
-                                    and abs(by) <= p.field_width / 2):
+                                    and abs(by) <= self._half_width):
             self.outcome = self._not_goal("wide")
             self.crossing_y = self._extrapolate()
         elif not self.kicked:

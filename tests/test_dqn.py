@@ -601,3 +601,19 @@ def test_setup_needs_a_discrete_action_set():
     context = dataclasses.replace(make_context(), action_space=gym.spaces.Box(-1, 1, (2,)))
     with pytest.raises(ValueError, match="discrete keeper action set"):
         DQNKeeper().setup(context)
+
+
+def test_matrix_observations_are_flattened():
+    context = dataclasses.replace(
+        make_context(), observation_space=gym.spaces.Box(0.0, 1.0, (5, 5), np.float32),
+        mirror_observation=lambda o: o[:, ::-1], mirror_action=(1, 0, 3, 2, 5, 4),
+    )
+    keeper = DQNKeeper(warmup_steps=5, train_every=2, n_step=2, mirror=True)
+    keeper.setup(context)
+    assert keeper.obs_dim == 25
+    obs = np.zeros((5, 5), np.float32)
+    obs[1, 0] = 1.0
+    for t in range(10):
+        keeper.learn(obs, keeper.act(obs, {}), 1.0, obs, t % 3 == 2, False)
+    assert keeper.updates > 0 and len(keeper.replay) == 2 * 9  # the 10th step is pending
+    assert keeper.replay.obs[1].reshape(5, 5)[1, 4] == 1.0  # the reflection, flattened

@@ -1,0 +1,195 @@
+"""A learning kicker: a multi-armed bandit over the env's discrete shots (aim points x powers).
+
+The kicker shoots once per trial, so its whole problem is which shot to take: a bandit.  Each
+arm keeps a (discounted) count of shots and of goals; the policy turns those into a choice:
+
+* ``thompson``: draw a scoring rate for every arm from its Beta posterior, shoot the best draw;
+* ``ucb``: the arm with the highest mean plus ``ucb_c * sqrt(2 ln N / n)`` (untried arms first);
+* ``epsilon``: a uniformly random arm with probability ``epsilon``, else the best mean.
+
+``discount`` < 1 forgets old shots geometrically (every count is multiplied by it before each
+update), which keeps the kicker following a keeper that is itself learning; 1 keeps them all.
+``contextual=True`` keeps one table per distinct observation (rounded to ``context_decimals``):
+the kicker observes the keeper's position and the run-up before it shoots.  At the kick the
+keeper is always on its line, so one table is the default.
+
+With ``train(False)`` (a frozen league entry, an evaluation) the kicker stops learning and takes
+its best arm by posterior mean (``frozen_policy="greedy"``, a pure strategy: the league's Nash
+mixture does the mixing) or keeps sampling its policy (``"sample"``, a mixed strategy).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from penaltyzoo.agent import AgentContext, BaseAgent
+
+POLICIES = ("thompson", "ucb", "epsilon")
+FROZEN_POLICIES = ("greedy", "sample")
+CHECKPOINT_FORMAT = "penaltyzoo-bandit-kicker"
+
+
+class BanditKicker(BaseAgent):
+    """A bandit kicker over the env's ``kicker_actions="aim"`` shots."""
+
+    name = "bandit"
+    role = "kicker"
+
+    def __init__(self, policy: str = "thompson", epsilon: float = 0.1, ucb_c: float = 1.0,
+                 discount: float = 1.0, prior: tuple[float, float] | list[float] = (1.0, 1.0),
+                 contextual: bool = False, context_decimals: int = 1,
+                 frozen_policy: str = "greedy") -> None:
+        super().__init__()
+        if policy not in POLICIES:
+            raise ValueError(f"bandit policy must be one of {list(POLICIES)}, got {policy!r}")
+        if frozen_policy not in FROZEN_POLICIES:
+            raise ValueError(f"bandit frozen_policy must be one of {list(FROZEN_POLICIES)}, "
+                             f"got {frozen_policy!r}")
+        if not 0.0 <= float(epsilon) <= 1.0:
+            raise ValueError(f"bandit epsilon must be in [0, 1], got {epsilon!r}")
+        if not float(ucb_c) >= 0.0:
+            raise ValueError(f"bandit ucb_c must be >= 0, got {ucb_c!r}")
+        if not 0.0 < float(discount) <= 1.0:
+            raise ValueError(f"bandit discount must be in (0, 1], got {discount!r}")
+        try:
+            a0, b0 = (float(v) for v in prior)
+        except (TypeError, ValueError):
+            raise ValueError(f"bandit prior must be [alpha, beta], got {prior!r}") from None
+        if not (a0 > 0 and b0 > 0):
+            raise ValueError(f"bandit prior must be two positive numbers, got {prior!r}")
+        if isinstance(context_decimals, bool) or not isinstance(context_decimals, int):
+            raise ValueError(f"bandit context_decimals must be an integer, got "
+                             f"{context_decimals!r}")
+        self.policy, self.frozen_policy = policy, frozen_policy
+        self.epsilon, self.ucb_c, self.discount = float(epsilon), float(ucb_c), float(discount)
+        self.prior = (a0, b0)
+        self.contextual, self.context_decimals = bool(contextual), context_decimals
+        self.n_arms = 0
+        self.tables: dict[str, np.ndarray] = {}   # context key -> [[shots], [goals]] per arm
+        self.trials = 0
+        self._goal_threshold = 0.0
+
+    # ------------------------------------------------------------------ setup
+    def setup(self, context: AgentContext) -> None:
+        if not isinstance(context.action_space, gym.spaces.Discrete):
+            raise ValueError(
+                "the bandit kicker needs a discrete set of shots: make the env with "
+                f"kicker_actions='aim' (got action space {context.action_space})")
+        super().setup(context)
+        self.n_arms = int(context.action_space.n)
+        self.tables = {}
+        self.trials = 0
+        # a goal is any reward above the midpoint of the env's goal and no-goal rewards
+        rewards = dict(context.env_config.get("kicker_rewards") or {"goal": 1.0, "other": -1.0})
+        self._goal_threshold = (float(rewards["goal"]) + float(rewards["other"])) / 2.0
+
+    def _key(self, observation: np.ndarray) -> str:
+        if not self.contextual:
+            return "-"
+        values = np.round(np.asarray(observation, dtype=float), self.context_decimals) + 0.0
+        return ",".join(f"{v:g}" for v in values.ravel())
+
+    def _table(self, key: str) -> np.ndarray:
+        if key not in self.tables:
+            self.tables[key] = np.zeros((2, self.n_arms))
+        return self.tables[key]
+
+    # ------------------------------------------------------------------ acting
+    def means(self, observation: np.ndarray | None = None) -> np.ndarray:
+        """Posterior mean scoring rate of every arm (the prior's mean for untried arms); with
+        no observation, over every context's shots together."""
+        if observation is not None:
+            shots, goals = self._table(self._key(observation))
+        else:
+            shots, goals = sum(self.tables.values(), np.zeros((2, self.n_arms)))
+        a0, b0 = self.prior
+        return (goals + a0) / (shots + a0 + b0)
+
+    def _argmax(self, values: np.ndarray) -> int:
+        best = np.flatnonzero(values >= values.max() - 1e-12)
+        return int(best[0] if len(best) == 1 else self.rng.choice(best))  # ties: at random
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
+        if self.context is None:
+            raise RuntimeError("bandit kicker: setup() was not called")
+        table = self._table(self._key(observation))
+        shots, goals = table
+        a0, b0 = self.prior
+        mean = (goals + a0) / (shots + a0 + b0)
+        if not self.training and self.frozen_policy == "greedy":
+            return self._argmax(mean)
+        if self.policy == "thompson":
+            return self._argmax(self.rng.beta(goals + a0, np.maximum(shots - goals, 0.0) + b0))
+        if self.policy == "ucb":
+            untried = np.flatnonzero(shots < 1e-9)
+            if len(untried):
+                return int(self.rng.choice(untried))
+            bonus = self.ucb_c * np.sqrt(2.0 * math.log(shots.sum()) / shots)
+            return self._argmax(mean + bonus)
+        if self.rng.random() < self.epsilon:
+            return int(self.rng.integers(self.n_arms))
+        return self._argmax(mean)
+
+    # ------------------------------------------------------------------ learning
+    def learn(self, observation, action, reward, next_observation, terminated, truncated) -> None:
+        if not self.training:
+            return
+        arm = int(action)
+        if not 0 <= arm < self.n_arms:
+            raise ValueError(f"bandit kicker: action {action!r} is not one of its "
+                             f"{self.n_arms} shots")
+        table = self._table(self._key(observation))
+        if self.discount < 1.0:
+            table *= self.discount
+        table[0, arm] += 1.0
+        table[1, arm] += 1.0 if float(reward) > self._goal_threshold else 0.0
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        if self.training:
+            self.trials += 1
+
+    def stats(self) -> dict[str, Any]:
+        mean = self.means()
+        best = int(np.argmax(mean)) if self.n_arms else -1
+        shot = self.context.kicker_actions[best] if self.context and best >= 0 else None
+        return {"trials": self.trials, "best_arm": best, "best_mean": float(mean.max())
+                if self.n_arms else math.nan, "best_shot": shot}
+
+    # ------------------------------------------------------------------ checkpoints
+    def save(self, path: str | Path) -> None:
+        payload = {"format": CHECKPOINT_FORMAT, "version": 1, "n_arms": self.n_arms,
+                   "policy": self.policy, "trials": self.trials,
+                   "tables": {k: v.tolist() for k, v in self.tables.items()},
+                   "rng": self.rng.bit_generator.state}
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(payload), encoding="utf-8")
+        os.replace(tmp, path)
+
+    def load(self, path: str | Path) -> None:
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"checkpoint {path} does not exist")
+        try:
+            payload = json.loads(path.read_text(encoding="utf-8"))
+            if payload.get("format") != CHECKPOINT_FORMAT:
+                raise ValueError(f"format tag {payload.get('format')!r}")
+            tables = {str(k): np.asarray(v, dtype=float) for k, v in payload["tables"].items()}
+            trials = int(payload["trials"])
+            rng_state = payload["rng"]
+        except (ValueError, KeyError, TypeError) as err:
+            raise ValueError(f"checkpoint {path} is corrupt or not a bandit kicker checkpoint: "
+                             f"{err}") from None
+        if payload["n_arms"] != self.n_arms:
+            raise ValueError(f"checkpoint {path} has {payload['n_arms']} shots; this kicker's "
+                             f"env has {self.n_arms}")
+        self.tables, self.trials = tables, trials
+        self.rng.bit_generator.state = rng_state
