@@ -79,6 +79,7 @@ class DQNConfig:
     """Every number of the DQN keeper.  Defaults: the thesis text, with its code's numbers."""
 
     hidden: tuple[int, ...] = (10, 10)  # widths of the hidden ReLU layers, any depth
+    init: str = "torch"                 # "torch" defaults, or "glorot" (Keras, as published)
     lr: float = 0.1                     # the thesis's alpha
     optimizer: str = "adam"             # one of OPTIMIZERS (torch's other defaults)
     loss: str = "sse"                   # sum of squared errors, as published; or mse, huber
@@ -144,6 +145,7 @@ class DQNConfig:
              "epsilon_published_offset", ">= 1")
         need(self.optimizer in OPTIMIZERS, "optimizer", f"one of {list(OPTIMIZERS)}")
         need(self.loss in LOSSES, "loss", f"one of {list(LOSSES)}")
+        need(self.init in ("torch", "glorot"), "init", "one of ['torch', 'glorot']")
         need(self.epsilon_schedule in EPSILON_SCHEDULES, "epsilon_schedule",
              f"one of {list(EPSILON_SCHEDULES)}")
         for name in ("double", "mirror", "published_code_defects"):
@@ -190,14 +192,24 @@ def _is_real(x: Any) -> bool:
 # --------------------------------------------------------------------------- the network
 
 
-def build_q_network(obs_dim: int, hidden: tuple[int, ...], n_actions: int) -> nn.Sequential:
-    """An MLP: ReLU after every hidden layer, a linear output with one Q-value per action."""
+def build_q_network(obs_dim: int, hidden: tuple[int, ...], n_actions: int,
+                    init: str = "torch") -> nn.Sequential:
+    """An MLP: ReLU after every hidden layer, a linear output with one Q-value per action.
+
+    ``init="torch"`` keeps torch's default initialisation; ``"glorot"`` is Keras's Dense
+    default (Glorot-uniform weights, zero biases), which the thesis's published code used.
+    """
     layers: list[nn.Module] = []
     width = obs_dim
     for h in hidden:
         layers += [nn.Linear(width, h), nn.ReLU()]
         width = h
     layers.append(nn.Linear(width, n_actions))
+    if init == "glorot":
+        for layer in layers:
+            if isinstance(layer, nn.Linear):
+                nn.init.xavier_uniform_(layer.weight)
+                nn.init.zeros_(layer.bias)
     return nn.Sequential(*layers)
 
 
@@ -295,7 +307,8 @@ class DQNKeeper(BaseAgent):
         # Seeded weight init that leaves torch's global RNG as it found it.
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
-            q_network = build_q_network(self.obs_dim, self.config.hidden, self.n_actions)
+            q_network = build_q_network(self.obs_dim, self.config.hidden, self.n_actions,
+                                        self.config.init)
         target_network = copy.deepcopy(q_network)  # starts equal (thesis 3.4)
         target_network.requires_grad_(False)
         return q_network, target_network
@@ -469,6 +482,21 @@ class DQNKeeper(BaseAgent):
             "loss": self.last_loss,
             "replay": 0 if self.replay is None else len(self.replay),
         }
+
+    def diagnostics(self, sample: int = 2000) -> dict[str, Any]:
+        """Dead ReLU units: the share of each hidden layer's units that are zero on every one of
+        ``sample`` observations from the replay (the thesis's lr 0.1 kills most of them)."""
+        self._require_setup()
+        n = len(self.replay)
+        if n == 0:
+            return {"dead_units": None}
+        obs = self.replay.observations(min(sample, n))
+        dead = []
+        x = obs
+        for w, b in self._weights[:-1]:
+            x = np.maximum(x @ w + b, 0.0)
+            dead.append(float((x.max(axis=0) <= 0.0).mean()))
+        return {"dead_units": dead, "sampled": int(len(obs))}
 
     # ------------------------------------------------------------------ checkpoints
 

@@ -140,6 +140,12 @@ class ReplayBuffer:
 
     # ------------------------------------------------------------------ sampling
 
+    def observations(self, k: int) -> np.ndarray:
+        """``k`` stored observations spread evenly over the buffer, for diagnostics; it draws no
+        random numbers, so looking never changes what training samples next."""
+        idx = np.linspace(0, self.size - 1, num=min(k, self.size)).astype(np.int64)
+        return self.obs[idx]
+
     def sample(self, batch: int) -> tuple[np.ndarray, ...]:
         """``batch`` transitions drawn uniformly with replacement.
 

@@ -2,7 +2,9 @@
 
 a. bare:      the simulator's own pymunk ``Space`` stepped once per cycle, nothing else;
 b. minimal:   the least any use of pymunk needs per cycle: set the two kinematic bodies'
-              velocities, step the space, read their two positions;
+              velocities, step the space, read their two positions (with pymunk's ordinary
+              ``body.velocity = v``; the simulator calls that property's setter directly, which
+              skips pymunk's Python-level ``__setattr__``, ~0.35 us a set);
 c. simulator: ``Simulator.step`` (rcssserver motion, sweeps, referee), with a new shot and a
               reset whenever a trial ends;
 d. raw_env:   the AEC ``raw_env`` (kick, keeper cycles, dead steps, resets);

@@ -220,6 +220,17 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce
+
+    seeds = list(range(args.seed_start, args.seed_start + args.seeds))
+    path = reproduce(seeds, args.runs, args.out, args.configs, workers=args.workers,
+                     command=_command(), progress=not args.no_progress, sb3=not args.no_sb3,
+                     ablations=not args.no_ablations)
+    print(path)
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import run_demo
 
@@ -275,6 +286,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-trials", type=int, help="cap every phase's budget")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=cmd_experiment)
+
+    p = sub.add_parser("reproduce", help="rerun the thesis's experiments; write "
+                       "results/thesis-reproduction.md")
+    p.add_argument("what", choices=["thesis"], help="which reproduction")
+    p.add_argument("--seeds", type=int, default=10, help="seeds per config (default 10)")
+    p.add_argument("--seed-start", type=int, default=1)
+    p.add_argument("--runs", type=Path, default=Path("runs/reproduction"),
+                   help="run folders (kept, so the command resumes)")
+    p.add_argument("--out", type=Path, default=Path("results"), help="report folder")
+    p.add_argument("--configs", type=Path, default=Path("configs"), help="config folder")
+    p.add_argument("--workers", type=int, help="processes (default: one per core)")
+    p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 peer")
+    p.add_argument("--no-ablations", action="store_true", help="skip the ablation runs")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=cmd_reproduce)
 
     p = sub.add_parser("demo", help="the main job on a small default: train, evaluate, render")
     p.add_argument("--out", type=Path, default=Path("runs/demo"), help="folder (default runs/demo)")

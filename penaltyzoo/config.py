@@ -68,11 +68,21 @@ class Carry(_Strict):
 
 
 class Phase(_Strict):
+    """One stage of training against one kicker.
+
+    ``remedy = "weak_side"`` is the thesis's remedy (section 4.2.1): before the phase the keeper
+    plays ``probe_trials`` greedy trials against the previous phase's kicker, its weak side is
+    measured (side_bias; the lower save rate where the test is not significant), and the
+    phase's kicker is built with ``side`` set to it (e.g. the ``corner`` kicker).
+    """
+
     name: str = Field(min_length=1)
     kicker: AgentSpec
     promotion: Promotion = Promotion()
     max_trials: int = Field(10_000, ge=1)
     carry: Carry = Carry()
+    remedy: Literal["none", "weak_side"] = "none"
+    probe_trials: int = Field(200, ge=10)
 
 
 class Evaluation(_Strict):
@@ -115,6 +125,8 @@ class Config(_Strict):
         names = [p.name for p in self.phases]
         if len(set(names)) != len(names):
             raise ValueError(f"phase names must be unique, got {names}")
+        if self.phases[0].remedy != "none":
+            raise ValueError("phases.0.remedy: the first phase has no earlier phase to probe")
         return self
 
     def eval_kicker(self) -> AgentSpec:

@@ -36,6 +36,41 @@ def _run_one(config_path: str, seed: int, run_dir: str, max_trials: int | None,
                        command=command).run()
 
 
+def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
+             max_trials: int | None = None, command: str = "", progress: bool = True,
+             desc: str = "runs") -> list[dict[str, Any]]:
+    """Train each ``(config_path, seed, run_dir)``, in parallel processes; summaries in order.
+
+    A finished run is read back, an interrupted one resumes: calling again continues the work.
+    """
+    workers = max(1, min(len(jobs), workers or os.cpu_count() or 1))
+    results: list[dict[str, Any] | None] = [None] * len(jobs)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(jobs), desc=desc, unit="run")
+    try:
+        if workers == 1:
+            _worker_init()
+            for i, (path, seed, run_dir) in enumerate(jobs):
+                results[i] = _run_one(path, seed, run_dir, max_trials, command)
+                if bar is not None:
+                    bar.update(1)
+        else:
+            with ProcessPoolExecutor(workers, initializer=_worker_init) as pool:
+                futures = {pool.submit(_run_one, path, seed, run_dir, max_trials, command): i
+                           for i, (path, seed, run_dir) in enumerate(jobs)}
+                for fut in as_completed(futures):
+                    results[futures[fut]] = fut.result()
+                    if bar is not None:
+                        bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return [r for r in results if r is not None]
+
+
 def run_experiment(config_path: str | Path, seeds: Sequence[int], out_root: str | Path,
                    workers: int | None = None, max_trials: int | None = None,
                    command: str = "", progress: bool = True) -> dict[str, Any]:
@@ -43,33 +78,9 @@ def run_experiment(config_path: str | Path, seeds: Sequence[int], out_root: str 
     cfg = load_config(config_path)
     out = Path(out_root) / cfg.name
     out.mkdir(parents=True, exist_ok=True)
-    workers = workers or min(len(seeds), os.cpu_count() or 1)
-    jobs = {s: str(out / f"seed{s}") for s in seeds}
-    summaries: dict[int, dict[str, Any]] = {}
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(seeds), desc=cfg.name, unit="run")
-    try:
-        if workers == 1:
-            _worker_init()
-            for s, d in jobs.items():
-                summaries[s] = _run_one(str(config_path), s, d, max_trials, command)
-                if bar is not None:
-                    bar.update(1)
-        else:
-            with ProcessPoolExecutor(workers, initializer=_worker_init) as pool:
-                futures = {pool.submit(_run_one, str(config_path), s, d, max_trials, command): s
-                           for s, d in jobs.items()}
-                for fut in as_completed(futures):
-                    summaries[futures[fut]] = fut.result()
-                    if bar is not None:
-                        bar.update(1)
-    finally:
-        if bar is not None:
-            bar.close()
-    agg = aggregate(cfg, [summaries[s] for s in seeds])
+    jobs = [(str(config_path), s, str(out / f"seed{s}")) for s in seeds]
+    summaries = run_jobs(jobs, workers, max_trials, command, progress, desc=cfg.name)
+    agg = aggregate(cfg, summaries)
     agg["seeds"] = list(seeds)
     agg["command"] = command
     (out / "aggregate.json").write_text(json.dumps(agg, indent=2, default=str), encoding="utf-8")

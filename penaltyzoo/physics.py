@@ -373,9 +373,8 @@ class Simulator:
             self.crossing_y = by
             self.outcome = "goal" if abs(by) <= p.goal_limit else self._not_goal("wide")
         elif event == "capture":
-            # caught after a failed catch (a parry) earlier in the trial: still a parry, so a
-            # trial with a parry is never a save
-            self.outcome = "parried" if self.touched else "save"
+            # a catch after an earlier parry is still a save: the keeper ends holding the ball
+            self.outcome = "save"
             self.touched = True
             self.crossing_y = self._extrapolate()
         elif event == "out" or not (-p.goal_depth <= bx <= p.field_length

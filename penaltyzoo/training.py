@@ -117,11 +117,13 @@ class TrainingRun:
         """A fresh run folder, or the state of the interrupted run in it."""
         cfg_path = self.dir / "config.toml"
         if self.state_path.exists():
-            import tomllib
+            from .config import load_config
 
             try:
-                saved = tomllib.loads(cfg_path.read_text(encoding="utf-8"))
-            except (OSError, tomllib.TOMLDecodeError) as err:
+                # through today's schema, so that fields added since the run began take their
+                # defaults on both sides of the comparison
+                saved = config_to_dict(load_config(cfg_path))
+            except (OSError, ValueError) as err:
                 raise RunExists(f"{self.dir} holds a run whose config.toml cannot be read "
                                 f"({err}); choose another --out") from None
             if _normalise(saved) != _normalise(self._resolved()):
@@ -182,8 +184,12 @@ class TrainingRun:
 
     def _kicker_for(self, stage: str, index: int) -> tuple[Agent, str]:
         spec = self.cfg.eval_kicker() if stage == "eval" else self.cfg.phases[index].kicker
+        args = dict(spec.args)
+        probe = self.state.get("probes", {}).get(str(index)) if stage == "train" else None
+        if probe is not None:
+            args["side"] = probe["weak_side"]
         kicker = build_agent(spec.spec, "kicker", self.env,
-                             derive_seed(self.seed, stage, index), **spec.args)
+                             derive_seed(self.seed, stage, index), **args)
         ckpt = self.state.get("kicker_ckpt")
         if ckpt and self.state.get("kicker_stage") == [stage, index]:
             kicker.load(self.ckpt_dir / ckpt)
@@ -200,6 +206,9 @@ class TrainingRun:
                     prev = cfg.phases[i - 1].carry
                     self.keeper.new_phase(prev.replay, prev.exploration)
                 state["phases"].append(PhaseProgress(phase.name).as_dict())
+            if phase.remedy == "weak_side" and str(i) not in state.setdefault("probes", {}):
+                if not self._probe(i):
+                    return False
             promoter = Promoter(phase, PhaseProgress.from_dict(state["phases"][i]))
             kicker, _ = self._kicker_for("train", i)
             match = Match(self.env, self.keeper, kicker)
@@ -237,6 +246,44 @@ class TrainingRun:
         state["kicker_ckpt"] = None
         self._checkpoint(None, "eval", 0)
         return True
+
+    def _probe(self, i: int) -> bool:
+        """The weak-side remedy's measurement: greedy trials against the previous phase's
+        kicker, recorded as phase '<name>:probe'; False if interrupted (it reruns on resume)."""
+        from .analysis import side_bias
+
+        phase, state = self.cfg.phases[i], self.state
+        start = state["trial"]
+        kicker, _ = self._kicker_for("train", i - 1)
+        match = Match(self.env, self.keeper, kicker)
+        self.keeper.train(False)
+        rows = []
+        for _ in range(phase.probe_trials):
+            if self._should_stop():
+                self._rewind(start)
+                return False
+            record = self._play(match, f"{phase.name}:probe", kicker, learn=False)
+            rows.append(record)
+        self.keeper.train(True)
+        from .records import to_frame
+
+        bias = side_bias(to_frame(rows)).iloc[0]
+        weak = bias["weak_side"]
+        if weak not in ("left", "right"):     # not significant: the lower save rate still
+            weak = "left" if bias["save_rate_left"] < bias["save_rate_right"] else "right"
+        state["probes"][str(i)] = {
+            "weak_side": weak, "significant": bias["weak_side"] in ("left", "right"),
+            "verdict": bias["verdict"], "save_rate_left": float(bias["save_rate_left"]),
+            "save_rate_right": float(bias["save_rate_right"]), "p_value": float(bias["p_value"]),
+            "trials": phase.probe_trials}
+        return True
+
+    def _rewind(self, trial: int) -> None:
+        """Forget trials played since ``trial`` (an interrupted probe is played again)."""
+        self.writer.close()
+        truncate_records(self.dir, trial)
+        self.state["trial"] = trial
+        self.writer = RecordWriter(self.dir, self.cfg.run.flush_every)
 
     def _evaluate(self) -> bool:
         state, n = self.state, self.cfg.evaluation.trials
@@ -332,6 +379,12 @@ class TrainingRun:
         self.state["wall_seconds"] += self._lap()
         _atomic_json(self.state_path, self.state)
         summary = summarise(self.dir, self.cfg, self.state, self.seed, self.command)
+        keeper: dict[str, Any] = {"name": self.keeper.name}
+        for key in ("stats", "diagnostics"):
+            fn = getattr(self.keeper, key, None)
+            if callable(fn):
+                keeper[key] = fn()
+        summary["keeper"] = keeper
         _atomic_json(self.dir / "summary.json", summary)
         return summary
 

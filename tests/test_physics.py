@@ -429,9 +429,10 @@ def _spy_events(sim: Simulator) -> list:
     return events
 
 
-def test_a_trial_with_a_parry_is_never_a_save():
+def test_a_catch_after_a_parry_is_a_save_and_a_parry_alone_is_not():
     """catch_probability 0.5, noise off: after a parry the keeper runs after the ball; when it
-    catches it the trial is still a parry, never a save."""
+    catches it the keeper ends holding the ball (a save, touched); when it does not, the trial is
+    a parry (or a goal), never a save."""
     sim = make_sim(catch_probability=0.5)
     events = _spy_events(sim)
     counts = {"parry_then_catch": 0, "parry": 0, "clean_save": 0}
@@ -445,18 +446,19 @@ def test_a_trial_with_a_parry_is_never_a_save():
         seen = [e for e in events if e]
         if "parry" in seen:
             counts["parry"] += 1
-            assert sim.outcome != "save", (seed, seen)
-            assert sim.outcome in ("parried", "goal")
+            assert sim.touched
             if "capture" in seen[seen.index("parry"):]:
                 counts["parry_then_catch"] += 1
-                assert sim.outcome == "parried"
+                assert sim.outcome == "save", (seed, seen)
+            else:
+                assert sim.outcome in ("parried", "goal"), (seed, seen)
         else:
             assert sim.outcome == "save"
             counts["clean_save"] += 1
     assert counts["parry_then_catch"] > 0 and counts["clean_save"] > 0, counts
 
 
-def test_spl_parries_happen_and_are_never_saves():
+def test_spl_parries_happen_and_a_parry_without_a_catch_is_never_a_save():
     sim = make_sim("spl", noise=True)
     events = _spy_events(sim)
     outcomes = set()
@@ -473,7 +475,8 @@ def test_spl_parries_happen_and_are_never_saves():
         outcomes.add(sim.outcome)
         if "parry" in events:
             parries += 1
-            assert sim.outcome != "save"
+            if "capture" not in events[events.index("parry"):]:
+                assert sim.outcome != "save"
     assert parries > 10
     assert {"parried", "save"} <= outcomes
     assert outcomes <= set(OUTCOMES)

@@ -59,4 +59,5 @@ def test_human_mode_returns_none_on_the_dummy_driver():
 def test_render_without_a_mode_warns_and_returns_none():
     e = penaltyzoo.env()
     e.reset(seed=0)
-    assert e.render() is None
+    with pytest.warns(UserWarning, match="render_mode"):
+        assert e.render() is None
