@@ -221,12 +221,19 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
-    from .reproduce import reproduce
-
     seeds = list(range(args.seed_start, args.seed_start + args.seeds))
-    path = reproduce(seeds, args.runs, args.out, args.configs, workers=args.workers,
-                     command=_command(), progress=not args.no_progress, sb3=not args.no_sb3,
-                     ablations=not args.no_ablations)
+    runs = args.runs or Path("runs") / args.what
+    if args.what == "side-bias":
+        from .sidebias_study import run_study
+
+        path = run_study(seeds, runs, args.out, args.configs, workers=args.workers,
+                         command=_command(), progress=not args.no_progress)
+    else:
+        from .reproduce import reproduce
+
+        path = reproduce(seeds, runs, args.out, args.configs, workers=args.workers,
+                         command=_command(), progress=not args.no_progress, sb3=not args.no_sb3,
+                         ablations=not args.no_ablations)
     print(path)
     return 0
 
@@ -287,13 +294,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=cmd_experiment)
 
-    p = sub.add_parser("reproduce", help="rerun the thesis's experiments; write "
-                       "results/thesis-reproduction.md")
-    p.add_argument("what", choices=["thesis"], help="which reproduction")
+    p = sub.add_parser("reproduce", help="rerun the thesis's experiments (thesis: "
+                       "results/thesis-reproduction.md) or the side-bias study (side-bias: "
+                       "results/side-bias.md)")
+    p.add_argument("what", choices=["thesis", "side-bias"], help="which study")
     p.add_argument("--seeds", type=int, default=10, help="seeds per config (default 10)")
     p.add_argument("--seed-start", type=int, default=1)
-    p.add_argument("--runs", type=Path, default=Path("runs/reproduction"),
-                   help="run folders (kept, so the command resumes)")
+    p.add_argument("--runs", type=Path, help="run folders, kept so the command resumes "
+                   "(default runs/<what>)")
     p.add_argument("--out", type=Path, default=Path("results"), help="report folder")
     p.add_argument("--configs", type=Path, default=Path("configs"), help="config folder")
     p.add_argument("--workers", type=int, help="processes (default: one per core)")

@@ -50,6 +50,11 @@ def _complete(rate: pd.DataFrame) -> pd.DataFrame:
     return rate
 
 
+def _clean(x: float) -> float:
+    """LP round-off (-1e-17) shown as the 0 it is."""
+    return 0.0 if abs(x) < 1e-9 else float(x)
+
+
 def _get(e: Any, key: str) -> Any:
     return e[key] if isinstance(e, Mapping) else getattr(e, key)
 
@@ -72,7 +77,8 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
     if rate.empty:
         return {}
     keeper_mix, kicker_mix, value = solve_zero_sum(rate)
-    out: dict[str, Any] = {"value": float(value), "keepers": list(rate.index),
+    value = _clean(value)
+    out: dict[str, Any] = {"value": value, "keepers": list(rate.index),
                            "kickers": list(rate.columns),
                            "keeper_mix": {k: float(w) for k, w in keeper_mix.items()},
                            "kicker_mix": {k: float(w) for k, w in kicker_mix.items()},
@@ -102,8 +108,18 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
             worst = float(col.to_numpy().max())
         out["tracked"][learner] = {"entry": name, "population": population,
                                    "generation": int(_get(latest, "generation")),
-                                   "exploitability": float(gain), "worst_case": worst}
+                                   "exploitability": _clean(gain), "worst_case": worst}
     return out
+
+
+def league_payoff(run_dir: str | Path) -> Any:
+    """A league folder's payoff matrix (:class:`penaltyzoo.gametheory.Payoff`: save rate, trials
+    and non-goals, keepers x kickers) from its evaluation matches."""
+    from .gametheory import payoff_matrix
+    from .records import read_records
+
+    df = read_records(run_dir)
+    return payoff_matrix(df[df["kind"] == "eval"])
 
 
 def _tracked_learners(cfg: Any) -> list[str]:
@@ -392,6 +408,11 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
                           title="Keeper save rate, every frozen pair")
     blocks.append(_img(heat.name, "Payoff matrix: keeper save rate of every pair of frozen "
                                   "entries (n = trials)"))
+    cells = rate.map(lambda v: "" if pd.isna(v) else f"{100 * v:.0f}%") + n.map(
+        lambda k: f" ({k})")
+    cells.insert(0, "keeper", cells.index)
+    blocks.append(_p("The same matrix: save rate (trials)."))
+    blocks.append(_table(cells.reset_index(drop=True)))
     blocks.append(_h(2, "Ratings"))
     ratings = pd.DataFrame(s["ratings"])
     bt = pd.DataFrame(s["bradley_terry"]).rename(columns={"elo": "bradley_terry_elo"})

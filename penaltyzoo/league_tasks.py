@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from . import scenarios as _scenarios  # noqa: F401  (a worker needs the scenarios' presets)
 from .agent import Agent, build_agent
 from .env import raw_env
 from .runner import Match, trial_seed

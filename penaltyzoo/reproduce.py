@@ -145,11 +145,17 @@ class _AngleBinKeeper:
         return None
 
 
+# SB3 sizes its exploration schedule by total_timesteps: a cap near the steps the trial budget
+# takes (a trial of this preset lasts about 16 cycles) makes it explore for the run it gets.
+SB3_STEPS_PER_TRIAL = 16
+
+
 def _sb3_job(args: tuple) -> dict[str, Any]:
     from .sb3_peer import run_sb3
 
     variant, seed, env_kwargs, budget = args
-    return run_sb3(variant, seed, env_kwargs, budget_trials=budget, eval_trials=1000)
+    return run_sb3(variant, seed, env_kwargs, budget_trials=budget, eval_trials=1000,
+                   total_timesteps=budget * SB3_STEPS_PER_TRIAL)
 
 
 # --------------------------------------------------------------------------- the command
@@ -400,7 +406,9 @@ def _peer_section(peers: list[dict[str, Any]], ours: dict[str, Any],
             "Same env, kicker, criterion and trial budget as beyond-shaped (SB3 stops at 25 "
             "saves in a row or at the budget, then 1000 greedy trials), measured in the same "
             "command. `sb3-default` is SB3's DQN with its defaults; `sb3-zoo-cartpole` uses the "
-            "tuned CartPole-v1 settings of rl-baselines3-zoo (`penaltyzoo/sb3_peer.py`).", "",
+            "tuned CartPole-v1 settings of rl-baselines3-zoo (`penaltyzoo/sb3_peer.py`). SB3 "
+            "sizes its exploration schedule by `total_timesteps`, set to "
+            f"{SB3_STEPS_PER_TRIAL} x the trial budget (a trial lasts about 16 cycles).", "",
             _table(["keeper", "passed", "median trials to criterion", "accuracy",
                     "median wall s"], rows), ""]
 
@@ -428,9 +436,11 @@ def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
     pub = a["thesis-shaped-published"]
     lines.append(
         f"- **The published code's defects** (the action's index in the TD target, no target "
-        f"network, no terminal mask, any non-goal counted): {_acc(pub)} with intermediate "
-        f"rewards against {_acc(faithful)} without them; the defective target makes Q close to "
-        "the immediate reward, which the shaped reward happens to make a usable policy.")
+        f"network, no terminal mask, any non-goal counted), with intermediate rewards: "
+        f"{_acc(pub)}, against {_acc(faithful)} for the algorithm the text describes; "
+        f"{pub['runs'] - pub['failures']}/{pub['runs']} runs reach the criterion. The "
+        "defective target, the reward plus a small action index, makes Q close to the "
+        "immediate reward, and following the shaped reward greedily is a usable policy.")
     lines.append(
         f"- **The binned state is not Markov.** The 5 x 5 one-hot of angle and distance "
         f"carries no velocity: a hand-written rule on it (dash toward the ball's angle bin) "

@@ -42,8 +42,12 @@ SMALL = {
 # --------------------------------------------------------------------------- configs
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "configs").glob("*.toml")), ids=lambda p: p.name)
-def test_every_committed_config_loads(path):
+TRAINING_CONFIGS = sorted(p for pattern in ("thesis-*.toml", "beyond-*.toml")
+                          for p in (ROOT / "configs").glob(pattern))
+
+
+@pytest.mark.parametrize("path", TRAINING_CONFIGS, ids=lambda p: p.name)
+def test_every_committed_training_config_loads(path):
     cfg = load_config(path)
     assert cfg.phases
 

@@ -1,0 +1,260 @@
+"""``penaltyzoo reproduce side-bias``: why the thesis's keeper had a weak side, and what fixes it.
+
+The thesis found its transfer-learned keeper strong on one side and weak on the other
+(section 4.2.1), guessed at an uneven shot distribution or the network's size, and could not fix
+it by training on the weak side.  Here every variant trains through the thesis's four phases for
+the thesis's own mean number of trials per phase (844, 1930, 1769, 2943: so every keeper reaches
+phase 4, as the thesis's did), is evaluated greedily for 1000 trials against the full kicker,
+and its side bias is tested (Fisher, alpha 0.05).  Causes are tested by changing one thing;
+remedies by adding one.  Every number in the report is computed from the runs.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .analysis import side_bias
+from .config import config_to_dict, dump_toml, load_config
+from .experiment import run_jobs
+from .provenance import header_lines, provenance
+from .records import read_records
+from .stats import mean_ci, wilson_interval
+
+THESIS_PHASE_TRIALS = (844, 1930, 1769, 2943)
+ALPHA = 0.05
+
+
+def _fixed_budgets(d: dict[str, Any]) -> dict[str, Any]:
+    for phase, n in zip(d["phases"], THESIS_PHASE_TRIALS, strict=True):
+        phase["promotion"] = {"rule": "never"}
+        phase["max_trials"] = n
+    return d
+
+
+def _keeper(**args: Any) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    def edit(d: dict[str, Any]) -> dict[str, Any]:
+        d["keeper"]["args"] = {**d["keeper"].get("args", {}), **args}
+        return d
+    return edit
+
+
+def _offset(degrees: float) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    """Every phase's kicker shifted toward the keeper's left: an uneven shot distribution."""
+    def edit(d: dict[str, Any]) -> dict[str, Any]:
+        for phase in d["phases"]:
+            phase["kicker"]["args"] = {**phase["kicker"].get("args", {}), "offset": degrees}
+        return d
+    return edit
+
+
+def _weak_side_phase(d: dict[str, Any]) -> dict[str, Any]:
+    """The thesis's remedy: after phase 2, find the weak side and train against shots there."""
+    remedy = {"name": "phase2b-weak-side", "remedy": "weak_side", "probe_trials": 200,
+              "max_trials": 1000, "promotion": {"rule": "never"},
+              "kicker": {"spec": "corner", "args": {"probability": 0.9,
+                                                    "angle_range": [8, 30]}}}
+    d["phases"] = d["phases"][:2] + [remedy] + d["phases"][2:]
+    return d
+
+
+# (name, role, description, edit of the baseline config)
+VARIANTS: list[tuple[str, str, str, Callable[[dict[str, Any]], dict[str, Any]] | None]] = [
+    ("baseline", "baseline", "the thesis's keeper and curriculum as the text describes them",
+     None),
+    ("uneven-shots", "cause", "kickers shifted 5 degrees toward the keeper's left (an uneven "
+     "shot distribution, the thesis's first guess)", _offset(5.0)),
+    ("wide-network", "cause", "a 64 x 64 network instead of 10 x 10 (the thesis's second guess)",
+     _keeper(hidden=[64, 64])),
+    ("low-lr", "cause and remedy", "Adam at lr 0.001 instead of 0.1 (the dead-unit explanation "
+     "the reproduction measured)", _keeper(lr=0.001)),
+    ("weak-side-phase", "remedy", "the thesis's remedy: after phase 2, a probe finds the weak "
+     "side and 1000 trials against a kicker aiming there (90%)", _weak_side_phase),
+    ("mirror", "remedy", "mirror-symmetry augmentation of the replay", _keeper(mirror=True)),
+    ("mirror-low-lr", "remedy", "mirror augmentation and lr 0.001", _keeper(mirror=True,
+                                                                          lr=0.001)),
+]
+
+
+def study_configs(configs_dir: Path, out_dir: Path) -> dict[str, Path]:
+    """Write the study's configs, derived from the committed thesis-sparse-curriculum."""
+    base = config_to_dict(load_config(configs_dir / "thesis-sparse-curriculum.toml"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for name, _, _, edit in VARIANTS:
+        d = _fixed_budgets(copy.deepcopy(base))
+        if edit is not None:
+            d = edit(d)
+        d["name"] = f"side-bias--{name}"
+        path = out_dir / f"{d['name']}.toml"
+        path.write_text(dump_toml(d), encoding="utf-8")
+        load_config(path)
+        paths[name] = path
+    beyond = configs_dir / "beyond-sparse-curriculum.toml"
+    paths["beyond"] = beyond
+    return paths
+
+
+def _per_seed(run_dir: Path, summary: dict[str, Any]) -> dict[str, Any]:
+    df = read_records(run_dir)
+    ev = df[df["phase"] == "eval"]
+    b = side_bias(ev, alpha=ALPHA).iloc[0]
+    dead = summary.get("keeper", {}).get("diagnostics", {}).get("dead_units") or []
+    return {"seed": summary["seed"], "bias": float(b["bias"]), "p_value": float(b["p_value"]),
+            "weak_side": b["weak_side"], "save_rate": float((ev["outcome"] == "save").mean()),
+            "save_rate_left": float(b["save_rate_left"]),
+            "save_rate_right": float(b["save_rate_right"]),
+            "dead_units_last": float(dead[-1]) if dead else math.nan,
+            "probe": summary.get("probes")}
+
+
+def run_study(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
+              workers: int | None = None, command: str = "", progress: bool = True) -> Path:
+    paths = study_configs(configs_dir, runs / "derived-configs")
+    jobs = [(str(p), s, str(runs / name / f"seed{s}")) for name, p in paths.items()
+            for s in seeds]
+    summaries = run_jobs(jobs, workers, command=command, progress=progress,
+                         desc="side-bias runs")
+    rows = []
+    for (path, _seed, run_dir), summary in zip(jobs, summaries, strict=True):
+        name = next(n for n, p in paths.items() if str(p) == path)
+        rows.append({"variant": name, **_per_seed(Path(run_dir), summary)})
+    df = pd.DataFrame(rows)
+    (runs / "side-bias-per-seed.json").write_text(df.to_json(orient="records", indent=2))
+    return write_side_bias(out, runs, list(seeds), df, command)
+
+
+# --------------------------------------------------------------------------- the report
+
+
+def _pct(x: float) -> str:
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.1f}%"
+
+
+def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
+    roles = {name: (role, desc) for name, role, desc, _ in VARIANTS}
+    roles["beyond"] = ("remedy", "the beyond keeper (configs/beyond-sparse-curriculum.toml)")
+    out = []
+    for name, g in df.groupby("variant", sort=False):
+        k, n = int(g["weak_side"].isin(["left", "right"]).sum()), len(g)
+        lo, hi = wilson_interval(k, n)
+        m, blo, bhi = mean_ci(g["bias"].abs().tolist())
+        sm, slo, shi = mean_ci(g["save_rate"].tolist())
+        out.append({
+            "variant": name, "role": roles[name][0], "what": roles[name][1],
+            "one-sided seeds": f"{k}/{n} ({_pct(k / n)} [{_pct(lo)}, {_pct(hi)}])",
+            "weak left / right": f"{int((g['weak_side'] == 'left').sum())} / "
+                                 f"{int((g['weak_side'] == 'right').sum())}",
+            "mean |bias index|": f"{_pct(m)} [{_pct(blo)}, {_pct(bhi)}]",
+            "mean save rate": f"{_pct(sm)} [{_pct(slo)}, {_pct(shi)}]",
+            "mean dead units, last layer": _pct(float(g["dead_units_last"].mean())),
+        })
+    return pd.DataFrame(out)
+
+
+def _md_table(df: pd.DataFrame) -> str:
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in df.itertuples(index=False)]
+    return "\n".join(lines)
+
+
+def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
+    from .report import _pyplot, _save
+
+    plt = _pyplot()
+    names = list(dict.fromkeys(df["variant"]))
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, name in enumerate(names):
+        g = df[df["variant"] == name]
+        sig = g["weak_side"].isin(["left", "right"])
+        jitter = np.linspace(-0.15, 0.15, len(g))
+        ax.scatter(i + jitter[~sig.to_numpy()], g["bias"][~sig], color="grey", s=18)
+        ax.scatter(i + jitter[sig.to_numpy()], g["bias"][sig], color="tab:red", s=18)
+    ax.axhline(0, color="black", linewidth=0.8)
+    ax.set_xticks(range(len(names)), names, rotation=20, ha="right", fontsize=8)
+    ax.set_ylabel("bias index: save rate left - right")
+    ax.set_title("side bias per seed (red: significant at 0.05)", fontsize=10)
+    return _save(fig, path)
+
+
+def _figure_dead(df: pd.DataFrame, path: Path) -> Path:
+    from .report import _pyplot, _save
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.scatter(df["dead_units_last"], df["bias"].abs(), s=14)
+    ax.set_xlabel("dead units in the last hidden layer")
+    ax.set_ylabel("|bias index|")
+    ax.set_title("dead units and one-sidedness, all runs", fontsize=10)
+    return _save(fig, path)
+
+
+def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
+                    command: str) -> Path:
+    from scipy.stats import spearmanr
+
+    fig_dir = out / "side-bias"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    table = _summary_table(df)
+    base = df[df["variant"] == "baseline"]
+    uneven = df[df["variant"] == "uneven-shots"]
+    valid = df.dropna(subset=["dead_units_last"])
+    rho, p_rho = spearmanr(valid["dead_units_last"], valid["bias"].abs()) if len(valid) > 2 \
+        else (math.nan, math.nan)
+    remedy_runs = [r for r in df[df["variant"] == "weak-side-phase"].to_dict("records")
+                   if r["probe"]]
+    after = {"same side": 0, "other side": 0, "balanced": 0}
+    for r in remedy_runs:
+        probed = next(iter(r["probe"].values()))["weak_side"]
+        if r["weak_side"] not in ("left", "right"):
+            after["balanced"] += 1
+        else:
+            after["same side" if r["weak_side"] == probed else "other side"] += 1
+    md = ["# Side bias: how often, why, and what fixes it", ""]
+    md += header_lines(provenance(command, seeds))
+    md += [f"- runs: `{runs}`", "",
+           "Every variant trains the thesis's DQN keeper without intermediate rewards through the "
+           "curriculum of `configs/thesis-sparse-curriculum.toml` (0, 8, 15, 30 degrees), each "
+           "phase for the thesis's mean number of trials "
+           f"({', '.join(map(str, THESIS_PHASE_TRIALS))}), so every keeper reaches phase 4 as "
+           "the thesis's did. It is then evaluated greedily "
+           "over 1000 trials against the full [-30, 30] kicker. One-sided means Fisher's exact "
+           f"test of the left and right save rates on target is significant at {ALPHA}; the bias "
+           "index is the left save rate minus the right one. Sides are the keeper's own (its "
+           "left is +y).", ""]
+    md += ["## The answer in numbers", "", _md_table(table), ""]
+    k = int(base["weak_side"].isin(["left", "right"]).sum())
+    md += [
+        f"- **How often.** The thesis-faithful curriculum leaves {k} of {len(base)} keepers "
+        f"significantly one-sided (mean |bias index| {_pct(float(base['bias'].abs().mean()))}).",
+        f"- **An uneven shot distribution** (kickers 5 degrees to the keeper's left): "
+        f"{int((uneven['weak_side'] == 'left').sum())} keepers weak on the left and "
+        f"{int((uneven['weak_side'] == 'right').sum())} on the right, against "
+        f"{int((base['weak_side'] == 'left').sum())} / {int((base['weak_side'] == 'right').sum())}"
+        " for the baseline: the side follows the seed, not the shots.",
+        f"- **Dead units.** Across all {len(valid)} runs, the share of dead units in the last "
+        f"hidden layer and the size of the bias have Spearman's rho = {rho:.2f} "
+        f"(p = {p_rho:.2g}): a network whose last layer has died answers every state with "
+        "one action, which saves one side's shots and none of the other's.",
+        f"- **The thesis's remedy.** After the weak-side phase, of {len(remedy_runs)} keepers "
+        f"{after['same side']} were still weak on the side the probe found, "
+        f"{after['other side']} had become weak on the other side (the remedy overrode the old "
+        f"strategy, as the thesis saw) and {after['balanced']} were balanced.",
+        ""]
+    f1 = _figure_bias(df, fig_dir / "bias-per-seed.png")
+    f2 = _figure_dead(df, fig_dir / "dead-units-vs-bias.png")
+    md += ["## Figures", "", f"![bias per seed]({fig_dir.name}/{f1.name})", "",
+           f"![dead units and bias]({fig_dir.name}/{f2.name})", ""]
+    md += ["## Per seed", "", _md_table(df.drop(columns=["probe"]).round(3)), ""]
+    path = out / "side-bias.md"
+    path.write_text("\n".join(md) + "\n", encoding="utf-8")
+    (runs / "side-bias-table.json").write_text(json.dumps(table.to_dict("records"), indent=2))
+    return path
