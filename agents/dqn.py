@@ -496,7 +496,11 @@ class DQNKeeper(BaseAgent):
         for w, b in self._weights[:-1]:
             x = np.maximum(x @ w + b, 0.0)
             dead.append(float((x.max(axis=0) <= 0.0).mean()))
-        return {"dead_units": dead, "sampled": int(len(obs))}
+        # a collapsed policy answers every state with the same action
+        greedy = np.argmax(numpy_forward(self._weights, obs), axis=1)
+        top_share = float(np.bincount(greedy, minlength=self.n_actions).max() / len(greedy))
+        return {"dead_units": dead, "greedy_top_action_share": top_share,
+                "sampled": int(len(obs))}
 
     # ------------------------------------------------------------------ checkpoints
 

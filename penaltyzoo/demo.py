@@ -1,8 +1,10 @@
 """``penaltyzoo demo``: the main job on a small default.
 
-Trains the thesis's DQN keeper with intermediate rewards against the thesis's kicker (as
-``configs/thesis-shaped.toml``, with a small trial budget), evaluates it greedily, writes the side
-report, renders a few penalties to a GIF and a PNG strip, and prints the outcome table.
+Trains a DQN keeper with intermediate rewards against the thesis's kicker (the settings of
+``configs/beyond-shaped.toml``: the thesis's own settings do not learn in this simulator, see
+results/thesis-reproduction.md), until 25 saves in a row or the budget, evaluates it greedily,
+writes the side report, renders a few penalties to a GIF and a PNG strip, and prints the outcome
+table.
 """
 
 from __future__ import annotations
@@ -14,9 +16,13 @@ from .config import parse_config
 
 DEMO_CONFIG = {
     "name": "demo",
-    "description": "thesis-shaped, small budget",
-    "env": {"preset": "hfo_code", "keeper_reward": "shaped", "keeper_observation": "thesis"},
-    "keeper": {"spec": "dqn"},
+    "description": "beyond-shaped, small budget",
+    "env": {"preset": "hfo_code", "keeper_reward": "shaped", "keeper_observation": "kinematic"},
+    "keeper": {"spec": "dqn", "args": {
+        "hidden": [64, 64], "lr": 1e-3, "loss": "mse", "batch_size": 64, "train_every": 1,
+        "updates_per_train": 4, "tau": 0.01, "double": True, "n_step": 3, "mirror": True,
+        "reward_scale": 0.01, "warmup_steps": 300, "epsilon_schedule": "linear",
+        "epsilon_start": 1.0, "epsilon_end": 0.02, "epsilon_decay_trials": 60}},
     "phases": [{"name": "full", "max_trials": 1500,
                 "kicker": {"spec": "spread", "args": {"angle_range": [-30, 30]}},
                 "promotion": {"rule": "streak", "k": 25}}],
@@ -47,7 +53,7 @@ def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = 
     print(outcome_table(records[records["phase"] == "eval"]).to_string(index=False))
 
     env = raw_env(render_mode="rgb_array", **cfg.env)
-    keeper = build_agent("dqn", "keeper", env, seed)
+    keeper = build_agent("dqn", "keeper", env, seed, **cfg.keeper.args)
     state = json.loads((out / "run" / "state.json").read_text(encoding="utf-8"))
     keeper.load(out / "run" / "checkpoints" / state["keeper_ckpt"])
     keeper.train(False)

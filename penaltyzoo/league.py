@@ -202,8 +202,16 @@ class League:
                         file = self._write_checkpoint(f"{m.name}.ckpt",
                                                       Path(m.checkpoint).read_bytes())
                     entries.append(Entry(m.name, population, m.spec, dict(m.args), file,
-                                         m.name, None, 0, True))
+                                         m.name, None, 0, m.in_pool))
                     ratings.add(m.name, population, frozen=True)
+        if self.cfg.league.probe_shots:
+            from .scenarios import shot_label
+
+            for angle, power in env.kicker_action_table:
+                label = shot_label(angle, power)
+                entries.append(Entry(label, "kicker", "fixed", {"angle": angle, "power": power},
+                                     None, "probe_shots", None, 0, False))
+                ratings.add(label, "kicker", frozen=True)
         env.close()
         state = {"version": STATE_VERSION, "kind": "league", "stage": "train", "generation": 0,
                  "trial": 0, "entries": [asdict(e) for e in entries],

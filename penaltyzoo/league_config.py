@@ -69,6 +69,7 @@ class Member(AgentSpec):
     otherwise).  ``opponents``: names of the other population's members to play, and no one
     else (a fixed entry, or a learner meaning its latest weights).  ``in_pool = false``: its
     snapshots are evaluated but never drawn as training opponents (a held-out comparison).
+    A fixed entry with ``in_pool = false`` is a probe: evaluated, never trained against.
     ``reset_on_snapshot``: start again from the initial weights after each snapshot (AlphaStar's
     exploiters).  ``checkpoint``: weights to start from (a learner) or to play with (a fixed
     entry), e.g. a ``penaltyzoo train`` run's.
@@ -101,6 +102,9 @@ class LeagueSettings(_Strict):
     matches_per_generation: int = Field(4, ge=1)   # per learner
     trials_per_match: int = Field(50, ge=1)
     eval_trials: int = Field(100, ge=1)            # per pair of frozen entries
+    # every discrete shot of the env as a held-out fixed kicker ("shot[+22.6,100]"), so each
+    # keeper's save rate against any pure shot, and hence its guaranteed one, can be read off
+    probe_shots: bool = False
 
 
 class Snapshots(_Strict):
@@ -225,6 +229,9 @@ def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
         env = raw_env(**cfg.resolved_env())
     except (ValueError, TypeError) as err:
         raise ValueError(f"invalid league config {source}: env: {err}") from None
+    if cfg.league.probe_shots and not env.kicker_action_table:
+        raise ValueError(f"invalid league config {source}: league.probe_shots needs a discrete "
+                         "set of shots: env.kicker_actions = 'aim'")
     for population, members in (("keeper", cfg.keepers), ("kicker", cfg.kickers)):
         for m in members:
             try:

@@ -88,6 +88,10 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
     # held-out entries face the league: their rows and columns against the league's members
     full, _, _ = _frames(payoff, list(rate.index) + held_out_keepers,
                          list(rate.columns) + held_out_kickers)
+    # the guaranteed save rate of the keeper mixture against every kicker evaluated so far
+    every = full.loc[list(rate.index)].dropna(axis=1)
+    out["keeper_mix_worst_case_all"] = float(
+        (keeper_mix.reindex(every.index).to_numpy() @ every.to_numpy()).min())
     for learner in tracked:
         mine = [e for e in entries if _get(e, "source") == learner and alive(e)]
         if not mine:
@@ -100,15 +104,18 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
                 continue
             gain = best_response_gain(row, i_row=name, value=value)
             worst = float(row.to_numpy().min())
+            worst_all = float(full.loc[name].dropna().min())
         else:
             col = full.loc[list(rate.index), [name]] if name in full.columns else None
             if col is None or col.isna().to_numpy().any():
                 continue
             gain = best_response_gain(col, j_col=name, value=value)
             worst = float(col.to_numpy().max())
+            worst_all = math.nan
         out["tracked"][learner] = {"entry": name, "population": population,
                                    "generation": int(_get(latest, "generation")),
-                                   "exploitability": _clean(gain), "worst_case": worst}
+                                   "exploitability": _clean(gain), "worst_case": worst,
+                                   "worst_case_all": worst_all}
     return out
 
 
@@ -200,11 +207,13 @@ def history(entries: Sequence[Any], payoff: Mapping[str, Any], cfg: Any,
             continue
         row: dict[str, Any] = {"generation": g, "value": game["value"],
                                "league_keepers": len(game["keepers"]),
-                               "league_kickers": len(game["kickers"])}
+                               "league_kickers": len(game["kickers"]),
+                               "keeper_mix_worst_case_all": game["keeper_mix_worst_case_all"]}
         for learner, t in game["tracked"].items():
             row[f"{learner}.entry"] = t["entry"]
             row[f"{learner}.exploitability"] = t["exploitability"]
             row[f"{learner}.worst_case"] = t["worst_case"]
+            row[f"{learner}.worst_case_all"] = t["worst_case_all"]
             if t["population"] == "keeper":
                 bias = _side_bias(records, t["entry"])
                 row[f"{learner}.side_bias"] = bias.get("bias", math.nan)
@@ -232,13 +241,16 @@ def summarise(run_dir: Path, cfg: Any, state: Mapping[str, Any], seed: int, comm
     rate, n, saves = _frames(payoff, keepers, kickers)
     bt_keep, bt_kick = bradley_terry(saves, n)
     ratings = Ratings.from_state(state["ratings"]).table()
-    headline: dict[str, Any] = {"value": game.get("value")}
+    headline: dict[str, Any] = {"value": game.get("value"),
+                                "keeper_mix_worst_case_all": game.get("keeper_mix_worst_case_all")}
     for population in ("keeper", "kicker"):
         main = _main(cfg, population)
         t = game.get("tracked", {}).get(main) if main else None
         headline[f"latest_{population}"] = t["entry"] if t else None
         headline[f"latest_{population}_exploitability"] = t["exploitability"] if t else None
         headline[f"latest_{population}_worst_case"] = t["worst_case"] if t else None
+        if population == "keeper":
+            headline["latest_keeper_worst_case_all"] = t["worst_case_all"] if t else None
     main_keeper = headline.get("latest_keeper")
     if main_keeper:
         headline["latest_keeper_side_bias"] = _side_bias(records, main_keeper).get("verdict")

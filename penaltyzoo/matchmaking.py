@@ -73,12 +73,14 @@ def choose_opponents(rng: np.random.Generator, n: int, proportions: Mapping[str,
                      win_rate: Callable[[str], float], weighting: str = "hard",
                      p: float = 2.0) -> list[Pick]:
     """``n`` opponents, one per match: a mode by ``proportions`` among the modes that have a
-    candidate (``latest`` for self-play, ``pool`` for the others), then an opponent by it."""
+    candidate (``latest`` for self-play, ``pool`` for the others), then an opponent by it.
+    When no configured mode has a candidate, the draw is uniform over what there is."""
     available = {"self_play": bool(latest), "uniform": bool(pool), "pfsp": bool(pool)}
     weights = np.array([proportions.get(m, 0.0) if available[m] else 0.0 for m in MODES])
     if weights.sum() <= 0:
-        # the configured modes have no candidate (say, pfsp only, and no entries yet)
-        weights = np.array([1.0 if available[m] else 0.0 for m in MODES])
+        # the configured modes have no candidate (self-play only, and no rival learner):
+        # uniform over the pool, or the latest rivals if there is no pool
+        weights = np.array([0.0, 1.0, 0.0]) if pool else np.array([1.0, 0.0, 0.0])
     if weights.sum() <= 0:
         raise ValueError("no opponent to play: the other population has neither a main "
                          "learner nor an entry in its pool")

@@ -239,6 +239,7 @@ def _trials(agg: dict[str, Any], i: int | None = None) -> str:
 
 def _acc(agg: dict[str, Any]) -> str:
     lo, hi = agg["accuracy_ci95"]
+    lo, hi = max(lo, 0.0), min(hi, 1.0)          # a t interval knows nothing of [0, 1]
     return f"{_pct(agg['accuracy_mean'])} [{_pct(lo)}, {_pct(hi)}]"
 
 

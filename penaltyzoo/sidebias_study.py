@@ -65,21 +65,39 @@ def _weak_side_phase(d: dict[str, Any]) -> dict[str, Any]:
     return d
 
 
+def _both(*edits: Callable[[dict[str, Any]], dict[str, Any]]
+          ) -> Callable[[dict[str, Any]], dict[str, Any]]:
+    def edit(d: dict[str, Any]) -> dict[str, Any]:
+        for e in edits:
+            d = e(d)
+        return d
+    return edit
+
+
+# The thesis's settings barely learn in this simulator (results/thesis-reproduction.md), so the
+# guesses are also tested on a keeper that learns while keeping the thesis's observation,
+# network and reward: Adam at lr 0.001, MSE, one update every step.
+_LEARNS = _keeper(lr=0.001, loss="mse", train_every=1)
+
 # (name, role, description, edit of the baseline config)
 VARIANTS: list[tuple[str, str, str, Callable[[dict[str, Any]], dict[str, Any]] | None]] = [
     ("baseline", "baseline", "the thesis's keeper and curriculum as the text describes them",
      None),
-    ("uneven-shots", "cause", "kickers shifted 5 degrees toward the keeper's left (an uneven "
-     "shot distribution, the thesis's first guess)", _offset(5.0)),
-    ("wide-network", "cause", "a 64 x 64 network instead of 10 x 10 (the thesis's second guess)",
+    ("uneven-shots", "cause", "baseline with every kicker shifted 5 degrees toward the keeper's "
+     "left (an uneven shot distribution, the thesis's first guess)", _offset(5.0)),
+    ("wide-network", "cause", "baseline with a 64 x 64 network (the thesis's second guess)",
      _keeper(hidden=[64, 64])),
-    ("low-lr", "cause and remedy", "Adam at lr 0.001 instead of 0.1 (the dead-unit explanation "
-     "the reproduction measured)", _keeper(lr=0.001)),
-    ("weak-side-phase", "remedy", "the thesis's remedy: after phase 2, a probe finds the weak "
-     "side and 1000 trials against a kicker aiming there (90%)", _weak_side_phase),
-    ("mirror", "remedy", "mirror-symmetry augmentation of the replay", _keeper(mirror=True)),
-    ("mirror-low-lr", "remedy", "mirror augmentation and lr 0.001", _keeper(mirror=True,
-                                                                          lr=0.001)),
+    ("learning", "baseline", "a keeper that learns: lr 0.001, MSE, an update every step; the "
+     "thesis's observation, 10 x 10 network and sparse reward", _LEARNS),
+    ("learning-uneven-shots", "cause", "the learning keeper against kickers shifted 5 degrees "
+     "to its left", _both(_LEARNS, _offset(5.0))),
+    ("learning-wide-network", "cause", "the learning keeper with a 64 x 64 network",
+     _both(_LEARNS, _keeper(hidden=[64, 64]))),
+    ("learning-weak-side-phase", "remedy", "the thesis's remedy on the learning keeper: after "
+     "phase 2 a probe finds the weak side, then 1000 trials against a kicker aiming there (90%)",
+     _both(_LEARNS, _weak_side_phase)),
+    ("learning-mirror", "remedy", "the learning keeper with mirror-symmetry augmentation of the "
+     "replay", _both(_LEARNS, _keeper(mirror=True))),
 ]
 
 
@@ -106,12 +124,14 @@ def _per_seed(run_dir: Path, summary: dict[str, Any]) -> dict[str, Any]:
     df = read_records(run_dir)
     ev = df[df["phase"] == "eval"]
     b = side_bias(ev, alpha=ALPHA).iloc[0]
-    dead = summary.get("keeper", {}).get("diagnostics", {}).get("dead_units") or []
+    diag = summary.get("keeper", {}).get("diagnostics", {})
+    dead = diag.get("dead_units") or []
     return {"seed": summary["seed"], "bias": float(b["bias"]), "p_value": float(b["p_value"]),
             "weak_side": b["weak_side"], "save_rate": float((ev["outcome"] == "save").mean()),
             "save_rate_left": float(b["save_rate_left"]),
             "save_rate_right": float(b["save_rate_right"]),
             "dead_units_last": float(dead[-1]) if dead else math.nan,
+            "top_action_share": float(diag.get("greedy_top_action_share", math.nan)),
             "probe": summary.get("probes")}
 
 
@@ -147,6 +167,8 @@ def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
         lo, hi = wilson_interval(k, n)
         m, blo, bhi = mean_ci(g["bias"].abs().tolist())
         sm, slo, shi = mean_ci(g["save_rate"].tolist())
+        blo, slo = max(blo, 0.0), max(slo, 0.0)      # a t interval knows nothing of [0, 1]
+        bhi, shi = min(bhi, 1.0), min(shi, 1.0)
         out.append({
             "variant": name, "role": roles[name][0], "what": roles[name][1],
             "one-sided seeds": f"{k}/{n} ({_pct(k / n)} [{_pct(lo)}, {_pct(hi)}])",
@@ -155,6 +177,7 @@ def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
             "mean |bias index|": f"{_pct(m)} [{_pct(blo)}, {_pct(bhi)}]",
             "mean save rate": f"{_pct(sm)} [{_pct(slo)}, {_pct(shi)}]",
             "mean dead units, last layer": _pct(float(g["dead_units_last"].mean())),
+            "mean top greedy action share": _pct(float(g["top_action_share"].mean())),
         })
     return pd.DataFrame(out)
 
@@ -197,6 +220,64 @@ def _figure_dead(df: pd.DataFrame, path: Path) -> Path:
     return _save(fig, path)
 
 
+def _one_sided(g: pd.DataFrame) -> int:
+    return int(g["weak_side"].isin(["left", "right"]).sum())
+
+
+def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
+    """The report's sentences, each one following from the numbers it quotes."""
+    from scipy.stats import fisher_exact, spearmanr
+
+    def v(name: str) -> pd.DataFrame:
+        return df[df["variant"] == name]
+
+    def summary(name: str) -> str:
+        g = v(name)
+        return (f"{_one_sided(g)} of {len(g)} one-sided, mean |bias index| "
+                f"{_pct(float(g['bias'].abs().mean()))}, mean save rate "
+                f"{_pct(float(g['save_rate'].mean()))}")
+
+    lines = [f"- **How often.** The thesis-faithful curriculum: {summary('baseline')}. The "
+             f"keeper that learns: {summary('learning')}."]
+    for keeper, shifted in (("baseline", "uneven-shots"), ("learning", "learning-uneven-shots")):
+        b, u = v(keeper), v(shifted)
+        ul, ur = int((u["weak_side"] == "left").sum()), int((u["weak_side"] == "right").sum())
+        bl, br = int((b["weak_side"] == "left").sum()), int((b["weak_side"] == "right").sum())
+        # more shots to the keeper's left should, if the guess holds, leave its right weak
+        p_shift = fisher_exact([[ur, ul], [br, bl]])[1] if (ul + ur) and (bl + br) else math.nan
+        follows = p_shift < ALPHA and ur / max(ul + ur, 1) > br / max(bl + br, 1)
+        lines.append(
+            f"- **An uneven shot distribution** ({keeper} keeper, kickers 5 degrees to its "
+            f"left): weak left / right {ul} / {ur}, against {bl} / {br} without the shift "
+            f"(Fisher p = {p_shift:.2g}); mean bias index {_pct(float(u['bias'].mean()))} "
+            f"against {_pct(float(b['bias'].mean()))}. "
+            + ("The weak side follows the shots: the guess holds." if follows else
+               "The weak side does not follow the shots at this number of seeds."))
+    for keeper, wide in (("baseline", "wide-network"), ("learning", "learning-wide-network")):
+        lines.append(f"- **The network's size** ({keeper} keeper, 64 x 64): {summary(wide)}; "
+                     f"with 10 x 10: {summary(keeper)}.")
+    top = valid.dropna(subset=["top_action_share"])
+    rho_top, p_top = (spearmanr(top["top_action_share"], top["bias"].abs())
+                      if len(top) > 2 else (math.nan, math.nan))
+    lines.append(
+        f"- **Collapse.** Across all {len(valid)} DQN runs, |bias index| against the share of "
+        f"dead units in the last hidden layer: Spearman's rho = {rho:.2f} (p = {p_rho:.2g}); "
+        f"against the share of states whose greedy action is the keeper's most common one: "
+        f"rho = {rho_top:.2f} (p = {p_top:.2g}). "
+        + ("A keeper that answers most states with one action saves one side's shots and few of "
+           "the other's." if p_top < ALPHA and rho_top > 0 else
+           "Neither association is significant at this number of runs."
+           if p_top >= ALPHA and p_rho >= ALPHA else ""))
+    lines.append(
+        f"- **The thesis's remedy** (learning keeper): {summary('learning-weak-side-phase')}. "
+        f"Of {len(remedy_runs)} keepers, {after['same side']} were still weak on the side the "
+        f"probe found, {after['other side']} had become weak on the other side and "
+        f"{after['balanced']} were balanced.")
+    lines.append(f"- **Mirror augmentation** (learning keeper): {summary('learning-mirror')}.")
+    lines.append(f"- **The beyond keeper**: {summary('beyond')}.")
+    return lines + [""]
+
+
 def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
                     command: str) -> Path:
     from scipy.stats import spearmanr
@@ -205,11 +286,10 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
     fig_dir.mkdir(parents=True, exist_ok=True)
     table = _summary_table(df)
     base = df[df["variant"] == "baseline"]
-    uneven = df[df["variant"] == "uneven-shots"]
     valid = df.dropna(subset=["dead_units_last"])
     rho, p_rho = spearmanr(valid["dead_units_last"], valid["bias"].abs()) if len(valid) > 2 \
         else (math.nan, math.nan)
-    remedy_runs = [r for r in df[df["variant"] == "weak-side-phase"].to_dict("records")
+    remedy_runs = [r for r in df[df["variant"] == "learning-weak-side-phase"].to_dict("records")
                    if r["probe"]]
     after = {"same side": 0, "other side": 0, "balanced": 0}
     for r in remedy_runs:
@@ -231,24 +311,7 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
            "index is the left save rate minus the right one. Sides are the keeper's own (its "
            "left is +y).", ""]
     md += ["## The answer in numbers", "", _md_table(table), ""]
-    k = int(base["weak_side"].isin(["left", "right"]).sum())
-    md += [
-        f"- **How often.** The thesis-faithful curriculum leaves {k} of {len(base)} keepers "
-        f"significantly one-sided (mean |bias index| {_pct(float(base['bias'].abs().mean()))}).",
-        f"- **An uneven shot distribution** (kickers 5 degrees to the keeper's left): "
-        f"{int((uneven['weak_side'] == 'left').sum())} keepers weak on the left and "
-        f"{int((uneven['weak_side'] == 'right').sum())} on the right, against "
-        f"{int((base['weak_side'] == 'left').sum())} / {int((base['weak_side'] == 'right').sum())}"
-        " for the baseline: the side follows the seed, not the shots.",
-        f"- **Dead units.** Across all {len(valid)} runs, the share of dead units in the last "
-        f"hidden layer and the size of the bias have Spearman's rho = {rho:.2f} "
-        f"(p = {p_rho:.2g}): a network whose last layer has died answers every state with "
-        "one action, which saves one side's shots and none of the other's.",
-        f"- **The thesis's remedy.** After the weak-side phase, of {len(remedy_runs)} keepers "
-        f"{after['same side']} were still weak on the side the probe found, "
-        f"{after['other side']} had become weak on the other side (the remedy overrode the old "
-        f"strategy, as the thesis saw) and {after['balanced']} were balanced.",
-        ""]
+    md += _findings(df, base, valid, rho, p_rho, remedy_runs, after)
     f1 = _figure_bias(df, fig_dir / "bias-per-seed.png")
     f2 = _figure_dead(df, fig_dir / "dead-units-vs-bias.png")
     md += ["## Figures", "", f"![bias per seed]({fig_dir.name}/{f1.name})", "",
