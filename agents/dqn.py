@@ -63,6 +63,8 @@ from penaltyzoo.agent import AgentContext, BaseAgent
 # Flushing them to zero changes no result that matters and keeps the cost flat.
 torch.set_flush_denormal(True)
 
+_GREEDY_CACHE_SIZE = 4096   # observations remembered between two weight updates
+
 CHECKPOINT_FORMAT = "penaltyzoo-dqn"
 CHECKPOINT_VERSION = 1
 
@@ -213,6 +215,16 @@ def build_q_network(obs_dim: int, hidden: tuple[int, ...], n_actions: int,
     return nn.Sequential(*layers)
 
 
+def mlp_forward(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
+    """The network's forward from its parameter list (W0, b0, W1, b1, ...): the same arithmetic
+    as calling the nn.Sequential, without its per-module call overhead (an update calls it three
+    times, and at the thesis's batch of 16 that overhead is most of an update's cost)."""
+    n = len(params)
+    for i in range(0, n - 2, 2):
+        x = F.relu(F.linear(x, params[i], params[i + 1]))
+    return F.linear(x, params[n - 2], params[n - 1])
+
+
 def numpy_weights(network: nn.Sequential) -> list[tuple[np.ndarray, np.ndarray]]:
     """(W, b) of every linear layer, W as (in, out) so that a layer is ``x @ W + b``."""
     return [
@@ -333,6 +345,10 @@ class DQNKeeper(BaseAgent):
     def _sync_weights(self) -> None:
         """Refresh the numpy copy of the Q-network that act() uses."""
         self._weights = numpy_weights(self.q_network)
+        # greedy actions of observations seen since the last update: the thesis's one-hot
+        # observation takes 25 values and the weights change every 50 steps, so most greedy
+        # actions are looked up, not computed
+        self._greedy_cache: dict[bytes, int] = {}
 
     def _require_setup(self) -> None:
         if self.q_network is None:
@@ -367,7 +383,13 @@ class DQNKeeper(BaseAgent):
             self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon
         ):
             return int(self.rng.integers(self.n_actions))
-        return int(np.argmax(self.q_values(observation)))
+        key = observation.tobytes() if isinstance(observation, np.ndarray) else None
+        cached = self._greedy_cache.get(key) if key is not None else None
+        if cached is None:
+            cached = int(np.argmax(self.q_values(observation)))
+            if key is not None and len(self._greedy_cache) < _GREEDY_CACHE_SIZE:
+                self._greedy_cache[key] = cached
+        return cached
 
     # ------------------------------------------------------------------ learning
 
@@ -407,7 +429,7 @@ class DQNKeeper(BaseAgent):
             torch.from_numpy(a) for a in self.replay.sample(cfg.batch_size)
         )
         targets = self._td_targets(rewards, next_obs, terminated, discounts)
-        q = self.q_network(obs).gather(1, actions.unsqueeze(1)).squeeze(1)
+        q = mlp_forward(self._online_params, obs).gather(1, actions.unsqueeze(1)).squeeze(1)
         if cfg.loss == "sse":
             loss = (q - targets).pow(2).sum()
         elif cfg.loss == "mse":
@@ -437,12 +459,13 @@ class DQNKeeper(BaseAgent):
         if self.config.published_code_defects:
             # The published code: the index of the online network's best next action, as a
             # float, instead of its value; no target network; no terminal mask.
-            best_index = self.q_network(next_obs).argmax(dim=1).to(rewards.dtype)
+            best_index = mlp_forward(self._online_params, next_obs).argmax(dim=1).to(
+                rewards.dtype)
             return rewards + discounts * best_index
-        next_q_target = self.target_network(next_obs)
+        next_q_target = mlp_forward(self._target_params, next_obs)
         if self.config.double:
             # Double DQN: the online network chooses, the target network evaluates.
-            best = self.q_network(next_obs).argmax(dim=1, keepdim=True)
+            best = mlp_forward(self._online_params, next_obs).argmax(dim=1, keepdim=True)
             next_value = next_q_target.gather(1, best).squeeze(1)
         else:
             next_value = next_q_target.max(dim=1).values

@@ -82,6 +82,10 @@ class ReplayBuffer:
         truncated: bool,
     ) -> None:
         """Record one step; stores every transition whose n-step return is now complete."""
+        if self.n_step == 1 and self.mirror_observation is None and not self._pending:
+            # the thesis's case, on the hot path: one step is one transition, written directly
+            self._write(obs, action, float(reward), next_obs, bool(terminated), self.gamma)
+            return
         # Copy: the caller may reuse its observation arrays.  Kept in its own shape (for
         # mirror_observation) and flattened when written.
         self._pending.append((np.array(obs, np.float32), int(action), float(reward)))
@@ -128,10 +132,12 @@ class ReplayBuffer:
 
     def _write(self, obs, action, ret, next_obs, terminated, disc) -> None:
         i = self.pos
-        self.obs[i] = np.reshape(obs, -1)
+        # a flat array is copied in as it is; anything else is flattened first
+        self.obs[i] = obs if getattr(obs, "ndim", 0) == 1 else np.reshape(obs, -1)
         self.actions[i] = action
         self.rewards[i] = ret
-        self.next_obs[i] = np.reshape(next_obs, -1)
+        self.next_obs[i] = next_obs if getattr(next_obs, "ndim", 0) == 1 else np.reshape(
+            next_obs, -1)
         self.terminated[i] = terminated
         self.discounts[i] = disc
         self.pos = (i + 1) % self.capacity

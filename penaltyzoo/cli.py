@@ -209,7 +209,7 @@ def cmd_experiment(args: argparse.Namespace) -> int:
         agg = run_experiment(config, seeds, args.out, workers=args.workers,
                              max_trials=args.max_trials, command=_command(),
                              progress=not args.no_progress)
-        lo, hi = agg["accuracy_ci95"]
+        lo, hi = max(agg["accuracy_ci95"][0], 0.0), min(agg["accuracy_ci95"][1], 1.0)
         print(f"{agg['config']}: {agg['runs']} runs, {agg['failures']} failed; accuracy "
               f"{agg['accuracy_mean']:.3f} [{lo:.3f}, {hi:.3f}]; median trials "
               f"{agg['total_trials_median']}")

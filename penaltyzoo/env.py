@@ -48,6 +48,20 @@ def _check_number(name: str, value: Any, minimum: float | None = None,
         raise ValueError(f"{name} must be at least {minimum}, got {value!r}")
 
 
+def _discrete_index(action: Any, n: int, what: str, where: str) -> int:
+    """An action of a Discrete(n) set as an int, or a ValueError that names the valid range."""
+    try:
+        # float("2") == int("2"): a string is refused by type, not parsed
+        valid = (not isinstance(action, (bool, np.bool_, str, bytes))
+                 and float(action) == int(action))
+        index = int(action)
+    except (TypeError, ValueError, OverflowError):
+        valid = False
+    if not valid or not 0 <= index < n:
+        raise ValueError(f"{what} must be an integer in [0, {n}) ({where}), got {action!r}")
+    return index
+
+
 class raw_env(AECEnv):
     """The penalty game.  Keyword arguments (all validated, each error names its argument):
 
@@ -255,32 +269,13 @@ class raw_env(AECEnv):
         n = len(self.keeper_action_table)
         if type(action) in _PLAIN_INTS and 0 <= action < n:      # the usual case, quickly
             return int(action)
-        try:
-            # float("2") == int("2"): a string is refused by type, not parsed
-            valid = (not isinstance(action, (bool, np.bool_, str, bytes))
-                     and float(action) == int(action))
-            index = int(action)
-        except (TypeError, ValueError, OverflowError):
-            valid = False
-        if not valid or not 0 <= index < n:
-            raise ValueError(
-                f"keeper action must be an integer in [0, {n}) (keeper_actions "
-                f"{self.config['keeper_actions']!r}), got {action!r}")
-        return index
+        return _discrete_index(action, n, "keeper action",
+                               f"keeper_actions {self.config['keeper_actions']!r}")
 
     def _kick(self, action: Any) -> None:
         if self.kicker_mode == "aim":
-            n = len(self.kicker_action_table)
-            try:
-                index = int(action)
-                valid = float(action) == index and not isinstance(
-                    action, (bool, np.bool_, str, bytes))
-            except (TypeError, ValueError, OverflowError):
-                valid = False
-            if not valid or not 0 <= index < n:
-                raise ValueError(
-                    f"kicker action must be an integer in [0, {n}) (kicker_actions 'aim'), "
-                    f"got {action!r}")
+            index = _discrete_index(action, len(self.kicker_action_table), "kicker action",
+                                    "kicker_actions 'aim'")
             angle, power = self.kicker_action_table[index]
         else:
             space = self.action_spaces[KICKER]

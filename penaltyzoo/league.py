@@ -193,7 +193,7 @@ class League:
                     file = self._write_checkpoint(f"{m.name}@v0.ckpt", checkpoint_bytes(agent))
                     learners.append(Learner(m.name, population, 0, file, file, seed))
                     ratings.add(m.name, population, frozen=False)
-                    if self.cfg.snapshots.initial:
+                    if (m.snapshots or self.cfg.snapshots).initial:
                         entries.append(self._snapshot_entry(learners[-1], m, 0))
                         ratings.add(entries[-1].name, population, frozen=True, like=m.name)
                 else:
@@ -273,13 +273,14 @@ class League:
         from .league_report import summarise
 
         state = self._prepare_dir()
-        if state is not None and state["stage"] == "done":
-            return json.loads((self.dir / "summary.json").read_text(encoding="utf-8"))
+        summary_path = self.dir / "summary.json"
+        if state is not None and state["stage"] == "done" and summary_path.is_file():
+            return json.loads(summary_path.read_text(encoding="utf-8"))
         self._t0 = time.perf_counter()
         if state is None:
             state = self._initial_state()
             _atomic_json(self.state_path, state)
-        else:
+        elif state["stage"] != "done":
             state["interruptions"] = state.get("interruptions", 0) + 1
             truncate_records(self.dir, state["trial"])
         self._load_state(state)
@@ -303,9 +304,10 @@ class League:
                     self._commit()
                     self._tick(bar)
             self.writer.close()
+            # done; the summary last, so a league stopped while writing it just writes it again
             summary = summarise(self.dir, self.cfg, self.state, self.seed, self.command,
                                 backend)
-            _atomic_json(self.dir / "summary.json", summary)
+            _atomic_json(summary_path, summary)
             return summary
         finally:
             self.writer.close()
@@ -453,10 +455,10 @@ class League:
                                          if p != [mr.keeper, mr.kicker]]
 
     def _snapshots(self, generation: int, shares: dict[str, list[int]]) -> None:
-        s = self.cfg.snapshots
         final = generation >= self.cfg.league.generations
         for learner in self.learners:
             m = self.members[learner.name]
+            s = m.snapshots or self.cfg.snapshots
             won, n = shares.get(learner.name, [0, 0])
             beat = s.win_rate is not None and n > 0 and won / n >= s.win_rate
             due = s.every > 0 and generation % s.every == 0

@@ -52,10 +52,16 @@ def cmd_league(args: argparse.Namespace) -> int:
               f"{summary['resume']}")
         return 130
     h = summary["headline"]
-    print(f"league {summary['run_dir']}: value {h['value']:.3f}; latest keeper "
-          f"{h.get('latest_keeper')} exploitability {h.get('latest_keeper_exploitability')}; "
-          f"latest kicker {h.get('latest_kicker')} exploitability "
-          f"{h.get('latest_kicker_exploitability')}")
+    parts = [f"league {summary['run_dir']}: value {_num(h.get('value'))}"]
+    for side in ("keeper", "kicker"):
+        if h.get(f"latest_{side}"):
+            parts.append(f"latest {side} {h[f'latest_{side}']} exploitability "
+                         f"{_num(h.get(f'latest_{side}_exploitability'))}")
+    print("; ".join(parts))
     if args.report:
         print(f"report: {write_league_report(out, args.report)}")
     return 0
+
+
+def _num(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.3f}"

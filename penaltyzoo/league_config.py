@@ -27,7 +27,6 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-ROLES = ("main", "exploiter")
 RATING_MODELS = ("PlackettLuce", "BradleyTerryFull", "BradleyTerryPart",
                  "ThurstoneMostellerFull", "ThurstoneMostellerPart")
 
@@ -61,6 +60,17 @@ class Matchmaking(_Strict):
         return self
 
 
+class Snapshots(_Strict):
+    """When a learner is copied into its population as a frozen entry: every ``every``
+    generations (0: never on a schedule), whenever it won at least ``win_rate`` of its trials
+    in a generation (beat its current opponents by that margin), and always at the start
+    (``initial``) and at the end."""
+
+    every: int = Field(2, ge=0)
+    win_rate: float | None = Field(None, gt=0.0, le=1.0)
+    initial: bool = True
+
+
 class Member(AgentSpec):
     """One member of a population: an agent spec with a name.
 
@@ -82,12 +92,13 @@ class Member(AgentSpec):
     in_pool: bool = True
     reset_on_snapshot: bool = False
     checkpoint: str | None = None
-    matchmaking: Matchmaking | None = None
+    matchmaking: Matchmaking | None = None     # this learner's own, instead of the league's
+    snapshots: Snapshots | None = None         # this learner's own, instead of the league's
 
     @model_validator(mode="after")
     def _learner_only(self) -> Member:
         if not self.learner:
-            for key in ("opponents", "matchmaking"):
+            for key in ("opponents", "matchmaking", "snapshots"):
                 if getattr(self, key):
                     raise ValueError(f"member {self.name!r}: {key} is for learners only "
                                      "(set learner = true)")
@@ -105,17 +116,6 @@ class LeagueSettings(_Strict):
     # every discrete shot of the env as a held-out fixed kicker ("shot[+22.6,100]"), so each
     # keeper's save rate against any pure shot, and hence its guaranteed one, can be read off
     probe_shots: bool = False
-
-
-class Snapshots(_Strict):
-    """When a learner is copied into its population as a frozen entry: every ``every``
-    generations (0: never on a schedule), whenever it won at least ``win_rate`` of its trials
-    in a generation (beat its current opponents by that margin), and always at the start
-    (``initial``) and at the end."""
-
-    every: int = Field(2, ge=0)
-    win_rate: float | None = Field(None, gt=0.0, le=1.0)
-    initial: bool = True
 
 
 class Ratings(_Strict):

@@ -105,6 +105,9 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
             gain = best_response_gain(row, i_row=name, value=value)
             worst = float(row.to_numpy().min())
             worst_all = float(full.loc[name].dropna().min())
+            # how it fares against the league's equilibrium kickers (the value, for a Nash
+            # keeper; less for a keeper the equilibrium would not play)
+            vs_nash = float(row.to_numpy()[0] @ kicker_mix.reindex(rate.columns).to_numpy())
         else:
             col = full.loc[list(rate.index), [name]] if name in full.columns else None
             if col is None or col.isna().to_numpy().any():
@@ -112,10 +115,11 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
             gain = best_response_gain(col, j_col=name, value=value)
             worst = float(col.to_numpy().max())
             worst_all = math.nan
+            vs_nash = float(keeper_mix.reindex(rate.index).to_numpy() @ col.to_numpy()[:, 0])
         out["tracked"][learner] = {"entry": name, "population": population,
                                    "generation": int(_get(latest, "generation")),
                                    "exploitability": _clean(gain), "worst_case": worst,
-                                   "worst_case_all": worst_all}
+                                   "worst_case_all": worst_all, "vs_nash": vs_nash}
     return out
 
 
@@ -214,6 +218,7 @@ def history(entries: Sequence[Any], payoff: Mapping[str, Any], cfg: Any,
             row[f"{learner}.exploitability"] = t["exploitability"]
             row[f"{learner}.worst_case"] = t["worst_case"]
             row[f"{learner}.worst_case_all"] = t["worst_case_all"]
+            row[f"{learner}.vs_nash"] = t["vs_nash"]
             if t["population"] == "keeper":
                 bias = _side_bias(records, t["entry"])
                 row[f"{learner}.side_bias"] = bias.get("bias", math.nan)
@@ -249,6 +254,7 @@ def summarise(run_dir: Path, cfg: Any, state: Mapping[str, Any], seed: int, comm
         headline[f"latest_{population}"] = t["entry"] if t else None
         headline[f"latest_{population}_exploitability"] = t["exploitability"] if t else None
         headline[f"latest_{population}_worst_case"] = t["worst_case"] if t else None
+        headline[f"latest_{population}_vs_nash"] = t["vs_nash"] if t else None
         if population == "keeper":
             headline["latest_keeper_worst_case_all"] = t["worst_case_all"] if t else None
     main_keeper = headline.get("latest_keeper")
@@ -315,22 +321,49 @@ def _pp(x: Any) -> str:
     return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:+.1f} pp"
 
 
-def _plot_history(rows: list[dict[str, Any]], learners: Sequence[str], path: Path) -> Path:
+def _plot_history(rows: list[dict[str, Any]], keepers: Sequence[str], learners: Sequence[str],
+                  path: Path) -> Path:
+    """Left: the league's value, what its keeper mixture guarantees, and how each keeper
+    learner's latest snapshot fares against the league's Nash kickers.  Right: exploitability
+    of each learner's latest snapshot."""
     from .report import _pyplot, _save
 
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    for learner in learners:
-        xs = [r["generation"] for r in rows if f"{learner}.exploitability" in r]
-        ys = [r[f"{learner}.exploitability"] for r in rows if f"{learner}.exploitability" in r]
-        if xs:
-            ax.plot(xs, ys, marker="o", label=learner)
-    ax.axhline(0.0, color="black", linewidth=0.8)
-    ax.set_xlabel("generation")
-    ax.set_ylabel("exploitability (save rate)")
-    ax.set_title("Exploitability of each learner's latest snapshot vs the league then")
-    ax.legend(fontsize=8)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 3.8))
+    gens = [r["generation"] for r in rows]
+    left.plot(gens, [r["value"] for r in rows], color="black", marker="o", label="league value")
+    left.plot(gens, [r["keeper_mix_worst_case_all"] for r in rows], color="black",
+              linestyle="--", label="keeper mixture, guaranteed")
+    for name in keepers:
+        pts = [(r["generation"], r[f"{name}.vs_nash"]) for r in rows if f"{name}.vs_nash" in r]
+        if pts:
+            left.plot(*zip(*pts, strict=True), marker=".", label=f"{name} vs Nash kickers")
+    left.set_ylim(0, 1)
+    left.set_xlabel("generation")
+    left.set_ylabel("keeper save rate")
+    left.legend(fontsize=7)
+    for name in learners:
+        pts = [(r["generation"], r[f"{name}.exploitability"]) for r in rows
+               if f"{name}.exploitability" in r]
+        if pts:
+            right.plot(*zip(*pts, strict=True), marker="o", label=name)
+    right.axhline(0.0, color="black", linewidth=0.8)
+    right.set_xlabel("generation")
+    right.set_ylabel("exploitability (save rate)")
+    right.legend(fontsize=7)
+    fig.suptitle("Each learner's latest snapshot against the league as it stood then")
     return _save(fig, path)
+
+
+def _side_cell(r: Mapping[str, Any], name: str) -> str:
+    from .report import _p_format
+
+    p = r.get(f"{name}.side_bias_p", math.nan)
+    if p is None or math.isnan(p):
+        return ""
+    weak = r.get(f"{name}.weak_side", "")
+    return (f"{_pp(r[f'{name}.side_bias'])} (p {_p_format(p)}"
+            + (f", weak {weak}" if weak not in ("", "none") else "") + ")")
 
 
 def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) -> Path:
@@ -359,21 +392,37 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
         "Exploitability = how far the best-responding entry of the other population moves the "
         "save rate past the league's Nash value."))
     blocks.append(_h(2, "Headline"))
-    lines = [f"League value (Nash save rate): **{_pct(h['value'])}**"]
+    lines = [f"League value (Nash save rate of the league's game): **{_pct(h['value'])}**",
+             "The league's keeper mixture guarantees "
+             f"**{_pct(h.get('keeper_mix_worst_case_all'))}** against every kicker evaluated "
+             "(league, held-out and probe kickers)"]
+    check = s.get("scenario_check")
+    if check:
+        lines.append(f"Reference: the scripted oracles of the scenario check, mixed at Nash, "
+                     f"guarantee {_pct(check['value'])} (below)")
+
+    def keeper_line(what: str, t: Mapping[str, Any], bias: str | None) -> str:
+        return (f"{what} `{t['entry']}`: exploitability **{_pct(t['exploitability'])}**; "
+                f"saves {_pct(t['vs_nash'])} against the league's Nash kickers, "
+                f"{_pct(t['worst_case'])} against the league's best kicker for it, "
+                f"{_pct(t.get('worst_case_all'))} against the best of every kicker; "
+                f"{bias or 'no side-bias test'}")
+
     if h.get("latest_keeper"):
-        lines.append(f"Latest keeper `{h['latest_keeper']}`: exploitability "
-                     f"**{_pct(h['latest_keeper_exploitability'])}** (worst case save rate "
-                     f"{_pct(h['latest_keeper_worst_case'])}); "
-                     f"{h.get('latest_keeper_side_bias') or 'no side-bias test'}")
+        lines.append(keeper_line("Latest keeper", {
+            "entry": h["latest_keeper"], "exploitability": h["latest_keeper_exploitability"],
+            "vs_nash": h.get("latest_keeper_vs_nash"), "worst_case": h["latest_keeper_worst_case"],
+            "worst_case_all": h.get("latest_keeper_worst_case_all")},
+            h.get("latest_keeper_side_bias")))
+    for item in s.get("held_out", []):
+        if item["population"] == "keeper":
+            lines.append(keeper_line(f"Held-out keeper ({item['learner']}, never in the pool)",
+                                     item, item.get("side_bias")))
     if h.get("latest_kicker"):
         lines.append(f"Latest kicker `{h['latest_kicker']}`: exploitability "
-                     f"**{_pct(h['latest_kicker_exploitability'])}** (the best keeper saves "
-                     f"{_pct(h['latest_kicker_worst_case'])})")
-    for item in s.get("held_out", []):
-        lines.append(f"Held-out {item['population']} `{item['entry']}` ({item['learner']}, "
-                     f"never in the pool): exploitability **{_pct(item['exploitability'])}** "
-                     f"(worst case {_pct(item['worst_case'])}); "
-                     f"{item.get('side_bias') or ''}".rstrip("; "))
+                     f"**{_pct(h['latest_kicker_exploitability'])}** (the league's best keeper "
+                     f"for it saves {_pct(h['latest_kicker_worst_case'])}; the Nash keepers "
+                     f"save {_pct(h.get('latest_kicker_vs_nash'))})")
     blocks.append(_list_block(lines))
     blocks.append(_p("Nash mixtures of the league (entries with weight > 0):"))
     mix = pd.DataFrame(
@@ -387,25 +436,34 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
     hist = s["history"]
     learners = list(dict.fromkeys(k.split(".")[0] for r in hist for k in r
                                   if k.endswith(".exploitability")))
-    fig = _plot_history(hist, learners, out / "league_exploitability.png")
-    blocks.append(_img(fig.name, "Exploitability of each learner's latest snapshot, measured "
-                                 "on the league as it stood at that generation"))
+    keepers = [name for name in learners if any(f"{name}.worst_case_all" in r
+                                                and not math.isnan(r[f"{name}.worst_case_all"])
+                                                for r in hist)]
+    fig = _plot_history(hist, keepers, learners, out / "league_exploitability.png")
+    blocks.append(_img(fig.name, "Left: the league's value, the guaranteed save rate of its "
+                                 "keeper mixture, and each keeper learner's latest snapshot "
+                                 "against the league's Nash kickers. Right: exploitability of "
+                                 "each learner's latest snapshot. Both on the league as it "
+                                 "stood at that generation."))
     table_rows = []
     for r in hist:
-        row = {"generation": r["generation"], "value": _pct(r["value"]),
-               "league": f"{r['league_keepers']}x{r['league_kickers']}"}
-        for learner in learners:
-            if f"{learner}.entry" not in r:
+        row = {"gen": r["generation"], "league": f"{r['league_keepers']}x{r['league_kickers']}",
+               "value": _pct(r["value"]), "mixture guarantees": _pct(
+                   r["keeper_mix_worst_case_all"])}
+        for name in learners:
+            if f"{name}.entry" not in r:
                 continue
-            row[f"{learner}"] = r[f"{learner}.entry"]
-            row[f"{learner} expl."] = _pct(r[f"{learner}.exploitability"])
-            if f"{learner}.side_bias" in r:
-                p = r[f"{learner}.side_bias_p"]
-                row[f"{learner} side bias"] = (
-                    f"{_pp(r[f'{learner}.side_bias'])} (p {p:.2g}"
-                    + (f", weak {r[f'{learner}.weak_side']}" if r[f"{learner}.weak_side"]
-                       not in ("", "none") else "") + ")") if not math.isnan(p) else ""
+            row[name] = r[f"{name}.entry"]
+            row[f"{name} expl."] = _pct(r[f"{name}.exploitability"])
+            if name in keepers:
+                row[f"{name} vs Nash"] = _pct(r[f"{name}.vs_nash"])
+                row[f"{name} side bias"] = _side_cell(r, name)
         table_rows.append(row)
+    blocks.append(_p("Per generation at which entries joined: the league then (keepers x "
+                     "kickers in the pool), its value, what its keeper mixture guarantees; each "
+                     "learner's latest snapshot, its exploitability, for keepers the save rate "
+                     "against the Nash kickers and the side bias (save rate left - right on "
+                     "target, Fisher's test) over its evaluation matches."))
     blocks.append(_table(pd.DataFrame(table_rows)))
 
     blocks.append(_h(2, "Payoff matrix"))

@@ -26,6 +26,8 @@ from collections import deque
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .agent import Agent, build_agent
 from .config import Config, config_to_dict, dump_toml
 from .curriculum import PhaseProgress, Promoter
@@ -41,7 +43,7 @@ EVAL_PHASE = "eval"
 def derive_seed(seed: int, *keys: str | int) -> int:
     """A seed for one part of a run (the keeper, phase 2's kicker...), independent of the rest."""
     words = [int(seed)] + [k if isinstance(k, int) else zlib.crc32(str(k).encode()) for k in keys]
-    return int(__import__("numpy").random.SeedSequence(words).generate_state(1)[0])
+    return int(np.random.SeedSequence(words).generate_state(1)[0])
 
 
 def default_run_dir(cfg: Config, seed: int, root: str | Path = "runs") -> Path:

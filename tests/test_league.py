@@ -220,7 +220,6 @@ def test_the_report_names_its_command_seed_and_commit(tmp_path):
 
 def test_the_command_runs_a_league_from_toml(tmp_path, capsys):
     from penaltyzoo.cli import main
-
     from penaltyzoo.config import dump_toml
 
     path = tmp_path / "tiny.toml"
@@ -280,7 +279,8 @@ def test_exploiters_play_only_the_latest_main_learner(tmp_path):
     df = read_records(out)
     hunted = df[df["learner"].str.startswith("hunter")]
     assert len(hunted) and set(hunted["keeper"]) <= {"dqn@v0", "dqn@v1"}
-    # reset after each snapshot: its next version starts from the initial weights
+    # reset after each snapshot: version 1 was snapshotted, version 2 is the initial weights
+    assert set(hunted["learner"]) == {"hunter@v0+", "hunter@v2+"}
     ckpts = out / "checkpoints"
     state = json.loads((out / "state.json").read_text())
     hunter = next(x for x in state["learners"] if x["name"] == "hunter")

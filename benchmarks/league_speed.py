@@ -1,0 +1,115 @@
+"""How fast does a league play, with 1 and with 2 local worker processes?
+
+Two workloads, each timed with a warmed-up pool (process start-up is paid once per league and
+is not what scales):
+
+a. evaluation: independent matches between frozen players (the oracle against each shot of the
+   contested scenario): what the payoff matrix costs, and the part that parallelises perfectly;
+b. league: whole generations of a league config (default ``configs/league-small.toml``, cut to
+   ``--generations``): learners' tasks (one per learner, played while it learns) and the
+   evaluations of new pairs.  A generation ends when its slowest task ends, so the speed-up is
+   bounded by the biggest learner's share of the work (Amdahl).
+
+Every figure is matches per second; the ratio is 2 workers over 1.  Both runs of (b) give the
+same league (checked), as they must.
+
+    python benchmarks/league_speed.py --generations 3
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _warm(backend) -> None:
+    from penaltyzoo.league_tasks import AgentPayload, MatchPlan, Task, run_task
+    from penaltyzoo.scenarios import scenario_env
+
+    env = scenario_env("contested")
+    oracle = AgentPayload("oracle", "oracle")
+    tasks = [Task(f"warm/{i}", env, "keeper", oracle, False,
+                  (MatchPlan(0, AgentPayload("spread", "spread"), i, 1),))
+             for i in range(backend.workers)]
+    backend.map(run_task, tasks)
+
+
+def eval_workload(backend, matches: int, trials: int) -> float:
+    """Matches per second of ``matches`` frozen matches (oracle vs each pure shot in turn)."""
+    from penaltyzoo.env import raw_env
+    from penaltyzoo.league_tasks import AgentPayload, MatchPlan, Task, run_task
+    from penaltyzoo.scenarios import scenario_env
+
+    env = scenario_env("contested")
+    shots = raw_env(**env).kicker_action_table
+    tasks = []
+    for i in range(matches):
+        angle, power = shots[i % len(shots)]
+        kicker = AgentPayload(f"shot{i}", "fixed", {"angle": angle, "power": power})
+        tasks.append(Task(f"eval/{i}", env, "keeper", AgentPayload("oracle", "oracle"), False,
+                          (MatchPlan(i, kicker, 1000 + i, trials),)))
+    start = time.perf_counter()
+    backend.map(run_task, tasks)
+    return matches / (time.perf_counter() - start)
+
+
+def league_workload(backend, config: Path, generations: int, out: Path) -> tuple[float, int]:
+    """Matches per second of a league's generations; returns (rate, matches)."""
+    from penaltyzoo.league import League
+    from penaltyzoo.league_config import load_league_config
+    from penaltyzoo.records import read_records
+
+    cfg = load_league_config(config, {"league": {"generations": generations}})
+    start = time.perf_counter()
+    League(cfg, out, progress=False, backend=backend).run()
+    elapsed = time.perf_counter() - start
+    df = read_records(out)
+    matches = int(df.groupby(["phase", "match"]).ngroups)
+    return matches / elapsed, matches
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--config", type=Path, default=ROOT / "configs" / "league-small.toml")
+    parser.add_argument("--generations", type=int, default=3)
+    parser.add_argument("--eval-matches", type=int, default=40)
+    parser.add_argument("--eval-trials", type=int, default=200)
+    args = parser.parse_args(argv)
+
+    from penaltyzoo.backends import LocalBackend
+    from penaltyzoo.records import read_records
+
+    results: dict[str, dict[str, float]] = {"evaluation": {}, "league": {}}
+    with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:
+        for workers in (1, 2):
+            with LocalBackend(workers) as backend:
+                _warm(backend)
+                results["evaluation"][str(workers)] = eval_workload(
+                    backend, args.eval_matches, args.eval_trials)
+                rate, matches = league_workload(backend, args.config, args.generations,
+                                                Path(tmp) / f"w{workers}")
+                results["league"][str(workers)] = rate
+        a = read_records(Path(tmp) / "w1").drop(columns=["run"])
+        b = read_records(Path(tmp) / "w2").drop(columns=["run"])
+        same = a.equals(b)
+    for r in results.values():
+        r["ratio"] = r["2"] / r["1"]
+    print(f"{'workload':<12}{'1 worker':>12}{'2 workers':>12}{'ratio':>8}   (matches/s)")
+    for name, r in results.items():
+        print(f"{name:<12}{r['1']:>12.2f}{r['2']:>12.2f}{r['ratio']:>8.2f}")
+    print(f"league: {matches} matches over {args.generations} generations of {args.config.name}; "
+          f"same records with 1 and 2 workers: {same}")
+    print(json.dumps({"results": results, "same_league": same, "python": platform.python_version(),
+                      "machine": platform.machine(), "argv": sys.argv[1:]}))
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
