@@ -509,4 +509,8 @@ class League:
                                       or self.state["stage"] == "done"):
             from .league_report import summary_text
 
-            self.echo(summary_text(self, metrics))
+            text = summary_text(self, metrics)
+            if bar is not None:
+                bar.write(text)             # above the progress bar, not through it
+            else:
+                self.echo(text)

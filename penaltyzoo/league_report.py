@@ -317,6 +317,12 @@ def _pct(x: Any) -> str:
     return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.1f}%"
 
 
+def _gap(value: Any, guaranteed: Any) -> str:
+    if value is None or guaranteed is None:
+        return "n/a"
+    return f"{100 * (value - guaranteed):.1f} pp"
+
+
 def _pp(x: Any) -> str:
     return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:+.1f} pp"
 
@@ -367,8 +373,9 @@ def _side_cell(r: Mapping[str, Any], name: str) -> str:
 
 
 def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) -> Path:
-    """``league.md`` (+ ``league_payoff.png``, ``league_exploitability.png``) from a finished
-    league's folder; returns the Markdown's path."""
+    """``league.md`` with its figures (``league_exploitability.png``, ``league_payoff.png``,
+    ``league_payoff_shots.png`` with probes) and the whole payoff matrix
+    (``league_payoff.csv``) from a finished league's folder; returns the Markdown's path."""
     import json
 
     from .provenance import header_lines
@@ -395,7 +402,9 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
     lines = [f"League value (Nash save rate of the league's game): **{_pct(h['value'])}**",
              "The league's keeper mixture guarantees "
              f"**{_pct(h.get('keeper_mix_worst_case_all'))}** against every kicker evaluated "
-             "(league, held-out and probe kickers)"]
+             "(league, held-out and probe kickers): "
+             f"{_gap(h.get('value'), h.get('keeper_mix_worst_case_all'))} below the value, "
+             "which is what a kicker from outside the league could still take off it"]
     check = s.get("scenario_check")
     if check:
         lines.append(f"Reference: the scripted oracles of the scenario check, mixed at Nash, "
@@ -424,6 +433,11 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
                      f"for it saves {_pct(h['latest_kicker_worst_case'])}; the Nash keepers "
                      f"save {_pct(h.get('latest_kicker_vs_nash'))})")
     blocks.append(_list_block(lines))
+    blocks.append(_p(
+        "A frozen snapshot is a pure strategy (a DQN keeper plays greedily once frozen, a bandit "
+        "kicker takes its best shot). In a game without a pure saddle point every pure keeper "
+        "has a shot it cannot stop, and its exploitability is the whole value; what a league "
+        "can make unexploitable is its mixture, so both are tracked below."))
     blocks.append(_p("Nash mixtures of the league (entries with weight > 0):"))
     mix = pd.DataFrame(
         [{"population": "keeper", **r} for r in s["keeper_mixture"]]
@@ -465,35 +479,70 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
                      "against the Nash kickers and the side bias (save rate left - right on "
                      "target, Fisher's test) over its evaluation matches."))
     blocks.append(_table(pd.DataFrame(table_rows)))
+    if hist:
+        first, last = hist[0], hist[-1]
+        said = [f"From generation {first['generation']} to {last['generation']} the league's "
+                f"value went from {_pct(first['value'])} to {_pct(last['value'])} and what its "
+                f"keeper mixture guarantees from {_pct(first['keeper_mix_worst_case_all'])} to "
+                f"{_pct(last['keeper_mix_worst_case_all'])}."]
+        for name in keepers:
+            best = max(r[f"{name}.worst_case_all"] for r in hist if f"{name}.worst_case_all" in r)
+            said.append(f"The most any latest snapshot of `{name}` guaranteed against every "
+                        f"kicker was {_pct(best)}.")
+        blocks.append(_p(" ".join(said)))
 
     blocks.append(_h(2, "Payoff matrix"))
     pay = s["payoff"]
     n = pd.DataFrame(pay["n"], index=pay["keepers"], columns=pay["kickers"])
     saves = pd.DataFrame(pay["saves"], index=pay["keepers"], columns=pay["kickers"])
     rate = saves / n.where(n > 0)
-    rate.index.name, rate.columns.name = "keeper", "kicker"
+    for frame in (rate, n, saves):
+        frame.index.name, frame.columns.name = "keeper", "kicker"
+    csv = out / "league_payoff.csv"
+    long = pd.DataFrame({"trials": n.stack(), "non_goals": saves.stack(),
+                         "save_rate": rate.stack(future_stack=True)}).reset_index()
+    long.to_csv(csv, index=False)
+    entries = json.loads((run_dir / "state.json").read_text(encoding="utf-8"))["entries"]
+    shown = _shown_entries(s, entries)
+    probes = [e["name"] for e in entries if e["source"] == "probe_shots"]
+    keepers = [k for k in pay["keepers"] if k in shown]
+    league_kickers = [c for c in pay["kickers"] if c in shown and c not in probes]
+    blocks.append(_p(f"The whole matrix ({len(pay['keepers'])} keepers x "
+                     f"{len(pay['kickers'])} kickers, trials and non-goals of every pair) is "
+                     f"`{csv.name}`; here the entries that matter: the Nash supports, each "
+                     "learner's latest snapshot and the fixed entries."))
+    figures = [("league_payoff.png", league_kickers, "the league's kickers")]
+    if probes:
+        figures.append(("league_payoff_shots.png", probes,
+                        "every pure shot (held-out probes): each keeper's worst case is its "
+                        "lowest cell"))
     from .gametheory import Payoff
 
-    heat = payoff_heatmap(Payoff(rate=rate, n=n, saves=saves), out / "league_payoff.png",
-                          title="Keeper save rate, every frozen pair")
-    blocks.append(_img(heat.name, "Payoff matrix: keeper save rate of every pair of frozen "
-                                  "entries (n = trials)"))
-    cells = rate.map(lambda v: "" if pd.isna(v) else f"{100 * v:.0f}%") + n.map(
-        lambda k: f" ({k})")
-    cells.insert(0, "keeper", cells.index)
-    blocks.append(_p("The same matrix: save rate (trials)."))
-    blocks.append(_table(cells.reset_index(drop=True)))
+    for filename, kickers, what in figures:
+        sub = Payoff(rate=rate.loc[keepers, kickers], n=n.loc[keepers, kickers],
+                     saves=saves.loc[keepers, kickers])
+        heat = payoff_heatmap(sub, out / filename, title=f"Keeper save rate against {what}")
+        blocks.append(_img(heat.name, f"Keeper save rate against {what} (n = trials)"))
+        cells = sub.rate.map(lambda v: "" if pd.isna(v) else f"{100 * v:.0f}%") + sub.n.map(
+            lambda k: f" ({k})")
+        cells.insert(0, "keeper", cells.index)
+        blocks.append(_table(cells.reset_index(drop=True)))
+
     blocks.append(_h(2, "Ratings"))
     ratings = pd.DataFrame(s["ratings"])
     bt = pd.DataFrame(s["bradley_terry"]).rename(columns={"elo": "bradley_terry_elo"})
     if not ratings.empty:
         ratings = ratings.merge(bt, on=["player", "population"], how="left")
+        top = ratings.groupby("population", sort=False).head(8)
+        ratings = ratings[ratings.index.isin(top.index) | ~ratings["frozen"].astype(bool)]
         for c in ("mu", "sigma", "ordinal", "bradley_terry_elo"):
             ratings[c] = ratings[c].map(lambda v: "" if pd.isna(v) else f"{v:.1f}")
     blocks.append(_p("OpenSkill (Plackett-Luce unless configured), updated trial by trial as "
                      "matches were applied; learners drift, frozen entries do not. Bradley-Terry: "
-                     "the batch fit of the payoff matrix (Elo scale, mean 1500)."))
-    blocks.append(_table(ratings))
+                     "the batch fit of the payoff matrix (Elo scale, mean 1500). The top 8 of "
+                     "each population by ordinal (mu - 3 sigma) and the learners; every player "
+                     "is in summary.json."))
+    blocks.append(_table(ratings.reset_index(drop=True)))
     if "scenario_check" in s:
         blocks += _scenario_blocks(s["scenario_check"])
     if h.get("latest_keeper"):
@@ -507,6 +556,15 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
     md = out / "league.md"
     md.write_text(render_markdown(blocks), encoding="utf-8")
     return md
+
+
+def _shown_entries(s: Mapping[str, Any], entries: Sequence[Mapping[str, Any]]) -> set[str]:
+    """The entries a readable matrix keeps: Nash supports, learners' latest, fixed entries."""
+    shown = {r["entry"] for r in (*s["keeper_mixture"], *s["kicker_mixture"])}
+    shown |= {e["name"] for e in entries if e["version"] is None}
+    last = s["history"][-1] if s["history"] else {}
+    shown |= {v for k, v in last.items() if k.endswith(".entry")}
+    return shown
 
 
 def _list_block(items: Sequence[str]):

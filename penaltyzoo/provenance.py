@@ -44,3 +44,14 @@ def header_lines(prov: dict[str, Any]) -> list[str]:
     dirty = " (with uncommitted changes)" if prov.get("dirty") else ""
     return [f"- command: `{prov.get('command')}`", f"- seeds: {prov.get('seed')}",
             f"- commit: `{prov.get('commit')}`{dirty}", f"- created: {prov.get('created')}"]
+
+
+def run_commits(summaries: list[dict[str, Any]]) -> str:
+    """The commits a set of runs were trained at, with their counts (a resumed study may hold
+    runs from several)."""
+    counts: dict[str, int] = {}
+    for s in summaries:
+        prov = s.get("provenance", {})
+        key = str(prov.get("commit", "unknown"))[:12] + (" (dirty)" if prov.get("dirty") else "")
+        counts[key] = counts.get(key, 0) + 1
+    return ", ".join(f"`{c}` ({n} runs)" for c, n in sorted(counts.items()))

@@ -24,7 +24,7 @@ import pandas as pd
 
 from .config import config_to_dict, dump_toml, load_config
 from .experiment import _worker_init, aggregate, run_jobs
-from .provenance import header_lines, provenance
+from .provenance import header_lines, provenance, run_commits
 from .records import read_records
 from .stats import mean_ci, median_iqr, wilson_interval
 
@@ -280,7 +280,8 @@ def write_reproduction(out: Path, runs: Path, seeds: Sequence[int], aggs: dict[s
     md: list[str] = ["# The thesis's results, reproduced and beaten", ""]
     md += header_lines(prov)
     md += [f"- runs: `{runs}` (one folder per config and seed; rerunning the command resumes "
-           "them)", ""]
+           "them), trained at "
+           + run_commits([r for rs in by_config.values() for r in rs]), ""]
     md += ["Each row is trained under the same seeds. Trials are counted until the promotion "
            "criterion (25 saves in a row unless the config says otherwise); accuracy is the "
            "greedy save rate over 1000 evaluation trials against the full [-30, 30] kicker, "
@@ -414,45 +415,88 @@ def _peer_section(peers: list[dict[str, Any]], ours: dict[str, Any],
                     "median wall s"], rows), ""]
 
 
+def _accuracies(runs: list[dict[str, Any]]) -> list[float]:
+    return [r["evaluation"]["save_rate"] for r in runs if r["evaluation"].get("trials")]
+
+
+def _compare(by_config: dict[str, list[dict[str, Any]]], a: str, b: str) -> tuple[float, float]:
+    """(mean accuracy of a - that of b, Welch's t-test p-value over the seeds)."""
+    from scipy.stats import ttest_ind
+
+    x, y = _accuracies(by_config[a]), _accuracies(by_config[b])
+    if len(x) < 2 or len(y) < 2:
+        return float(np.mean(x) - np.mean(y)), math.nan
+    return float(np.mean(x) - np.mean(y)), float(ttest_ind(x, y, equal_var=False).pvalue)
+
+
+def _top_share(runs: list[dict[str, Any]]) -> float:
+    shares = [r.get("keeper", {}).get("diagnostics", {}).get("greedy_top_action_share")
+              for r in runs]
+    shares = [x for x in shares if x is not None]
+    return float(np.mean(shares)) if shares else math.nan
+
+
 def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
+    """Each sentence states a measurement and only the conclusion that measurement supports."""
     faithful = a["thesis-shaped"]
     dead = _dead_units(by_config["thesis-shaped"])
     dead_beyond = _dead_units(by_config["beyond-shaped"])
+    top, top_beyond = _top_share(by_config["thesis-shaped"]), _top_share(
+        by_config["beyond-shaped"])
     lines = ["## Why our faithful numbers differ from the thesis's (measured)", ""]
     lines.append(
-        "- **The thesis's learning rate kills the network.** With Adam at lr 0.1 (the thesis's "
-        "alpha, the published code's setting) the faithful shaped keeper ends with "
-        + ", ".join(f"{_pct(d, 0)}" for d in dead)
+        "- **The thesis's learning rate kills much of the network.** With Adam at lr 0.1 (the "
+        "thesis's alpha, the published code's setting) the faithful shaped keeper ends with "
+        + ", ".join(_pct(d, 0) for d in dead)
         + " of the units of its two hidden layers dead (zero on every one of 2000 replayed "
-        "observations), against "
-        + ", ".join(f"{_pct(d, 0)}" for d in dead_beyond)
-        + " for the beyond keeper. A dead second layer outputs the same Q-values for every "
-        "state, so the keeper takes one action whatever it sees: its "
-        f"{_acc(faithful)} is the save rate of a keeper that always dashes one way.")
+        "observations), against " + ", ".join(_pct(d, 0) for d in dead_beyond)
+        + f" for the beyond keeper; its greedy policy takes its most common action in "
+        f"{_pct(top, 0)} of those states (beyond keeper: {_pct(top_beyond, 0)}). A network that "
+        "answers most states with the same dash saves the shots on that side and few others: "
+        f"its accuracy is {_acc(faithful)}, and no run reaches the criterion.")
     for base, label, name in extra_rows:
+        d, p = _compare(by_config, name, base)
+        verdict = ("a significant part of the gap" if p < 0.05 and d > 0 else
+                   "not a significant difference: initialisation does not explain the gap")
         lines.append(
             f"- **Initialisation** ({label}): {_acc(a[name])} against {_acc(a[base])} with "
-            f"torch's default; {a[name]['runs'] - a[name]['failures']}/{a[name]['runs']} runs "
-            "reach the criterion. Part of the gap, not all of it.")
+            f"torch's default ({100 * d:+.1f} points, Welch p = {p:.2g}); "
+            f"{a[name]['runs'] - a[name]['failures']}/{a[name]['runs']} runs reach the "
+            f"criterion: {verdict}.")
     pub = a["thesis-shaped-published"]
+    d, p = _compare(by_config, "thesis-shaped-published", "thesis-shaped")
     lines.append(
-        f"- **The published code's defects** (the action's index in the TD target, no target "
+        "- **The published code's defects** (the action's index in the TD target, no target "
         f"network, no terminal mask, any non-goal counted), with intermediate rewards: "
-        f"{_acc(pub)}, against {_acc(faithful)} for the algorithm the text describes; "
-        f"{pub['runs'] - pub['failures']}/{pub['runs']} runs reach the criterion. The "
-        "defective target, the reward plus a small action index, makes Q close to the "
-        "immediate reward, and following the shaped reward greedily is a usable policy.")
+        f"{_acc(pub)}, against {_acc(faithful)} for the algorithm the text describes "
+        f"({100 * d:+.1f} points, Welch p = {p:.2g}); "
+        f"{pub['runs'] - pub['failures']}/{pub['runs']} runs reach the criterion. "
+        + ("The defects change the result significantly." if p < 0.05 else
+           "At these seeds the defects make no significant difference: with lr 0.1 neither "
+           "version learns in this simulator, so the defects cannot explain the thesis's "
+           "success here."))
+    thesis_obs = a.get(THESIS_OBS_ABLATION)
     lines.append(
         f"- **The binned state is not Markov.** The 5 x 5 one-hot of angle and distance "
         f"carries no velocity: a hand-written rule on it (dash toward the ball's angle bin) "
-        f"saves {_pct(ceiling['save_rate'])} of {ceiling['trials']} shots, and the beyond keeper "
-        "given the thesis's observation instead of the kinematic one reaches "
-        + (_acc(a[THESIS_OBS_ABLATION]) if THESIS_OBS_ABLATION in a else "-")
-        + f", against the oracle's {_pct(oracle['noise_on']['save_rate'])}.")
+        f"saves {_pct(ceiling['save_rate'])} of {ceiling['trials']} shots, and the beyond "
+        "keeper given the thesis's observation instead of the kinematic one reaches "
+        + (_acc(thesis_obs) if thesis_obs else "-")
+        + f", against the oracle's {_pct(oracle['noise_on']['save_rate'])}: the observation "
+        "alone costs a learner most of the way to the physical limit.")
+    sched = a.get(f"beyond-shaped--{_slug(ABLATIONS[5][0])}")
+    if sched is not None:
+        lines.append(
+            "- **The update schedule.** The thesis's schedule (a batch of 16 every 50 steps, "
+            "about 0.02 gradient steps a cycle) with everything else of the beyond keeper: "
+            f"{sched['runs'] - sched['failures']}/{sched['runs']} runs pass, accuracy "
+            f"{_acc(sched)}. Too few updates, besides the learning rate, keep the thesis's "
+            "settings from learning within its budgets.")
     lines.append(
         "- **The simulator.** Ours checks capture continuously along each cycle (HFO checks at "
         "the end of a cycle), models no catch action and no stamina, and its ball noise is "
         "rcssserver's; with these the physical limit is the oracle's save rate above, so an "
-        "accuracy below it is the learner's, not the physics'.")
+        "accuracy below it is the learner's, not the physics'. We cannot run HFO here, so how "
+        "much of the thesis's 96.7% came from its simulator is not measured.")
     return lines + [""]
 

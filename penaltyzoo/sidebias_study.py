@@ -24,7 +24,7 @@ import pandas as pd
 from .analysis import side_bias
 from .config import config_to_dict, dump_toml, load_config
 from .experiment import run_jobs
-from .provenance import header_lines, provenance
+from .provenance import header_lines, provenance, run_commits
 from .records import read_records
 from .stats import mean_ci, wilson_interval
 
@@ -142,13 +142,14 @@ def run_study(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
             for s in seeds]
     summaries = run_jobs(jobs, workers, command=command, progress=progress,
                          desc="side-bias runs")
+    commits = run_commits(summaries)
     rows = []
     for (path, _seed, run_dir), summary in zip(jobs, summaries, strict=True):
         name = next(n for n, p in paths.items() if str(p) == path)
         rows.append({"variant": name, **_per_seed(Path(run_dir), summary)})
     df = pd.DataFrame(rows)
     (runs / "side-bias-per-seed.json").write_text(df.to_json(orient="records", indent=2))
-    return write_side_bias(out, runs, list(seeds), df, command)
+    return write_side_bias(out, runs, list(seeds), df, command, commits)
 
 
 # --------------------------------------------------------------------------- the report
@@ -279,7 +280,7 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
 
 
 def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
-                    command: str) -> Path:
+                    command: str, commits: str = "") -> Path:
     from scipy.stats import spearmanr
 
     fig_dir = out / "side-bias"
@@ -300,7 +301,7 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
             after["same side" if r["weak_side"] == probed else "other side"] += 1
     md = ["# Side bias: how often, why, and what fixes it", ""]
     md += header_lines(provenance(command, seeds))
-    md += [f"- runs: `{runs}`", "",
+    md += [f"- runs: `{runs}`, trained at {commits}", "",
            "Every variant trains the thesis's DQN keeper without intermediate rewards through the "
            "curriculum of `configs/thesis-sparse-curriculum.toml` (0, 8, 15, 30 degrees), each "
            "phase for the thesis's mean number of trials "
