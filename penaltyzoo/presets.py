@@ -180,7 +180,11 @@ SPL = Preset(
     stop_speed=0.002,
 )
 
-PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL)}
+# The league's contested scenario plays on the thesis's physics under its own name, so that its
+# records say which game they come from (its rules of play are in penaltyzoo/scenarios.py).
+CONTESTED = dataclasses.replace(HFO, name="contested")
+
+PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED)}
 
 _INT_FIELDS = {"ball_timeout_cycles", "max_trial_cycles"}
 _PROBABILITIES = {"catch_probability", "ball_decay", "player_decay", "side_dash_rate",

@@ -28,7 +28,6 @@ state (the oracle by default) shown, before the ball moves, a phantom shot at ``
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -37,11 +36,7 @@ import numpy as np
 import pandas as pd
 
 from .agent import AgentContext, BaseAgent, make_agent
-from .presets import PRESETS, register_preset
-
-CONTESTED_PRESET = dataclasses.replace(PRESETS["hfo"], name="contested")
-if "contested" not in PRESETS:
-    register_preset(CONTESTED_PRESET)
+from .presets import CONTESTED as CONTESTED_PRESET  # noqa: F401  (kept for importers)
 
 SCENARIOS: dict[str, dict[str, Any]] = {
     "contested": {

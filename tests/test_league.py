@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+import sys
 import textwrap
 from pathlib import Path
 
@@ -194,6 +195,12 @@ def dying_league(tmp_path: Path, monkeypatch) -> tuple[dict, Path]:
     return cfg, marker
 
 
+@pytest.fixture(autouse=True)
+def _forget_plugin_modules():
+    yield
+    sys.modules.pop("dying_kicker", None)
+
+
 def test_local_workers_give_the_serial_league_and_survive_a_dead_worker(tmp_path, monkeypatch):
     cfg, marker = dying_league(tmp_path, monkeypatch)
     marker.touch()                                   # the reference run: nobody dies
@@ -207,15 +214,28 @@ def test_local_workers_give_the_serial_league_and_survive_a_dead_worker(tmp_path
     assert_same_league(tmp_path / "serial", tmp_path / "local")
 
 
-def test_the_report_names_its_command_seed_and_commit(tmp_path):
-    _, out = run_league(tmp_path)
+def test_probe_shots_and_the_report(tmp_path):
+    summary, out = run_league(tmp_path, league={"probe_shots": True})
+    state = json.loads((out / "state.json").read_text())
+    probes = [e for e in state["entries"] if e["source"] == "probe_shots"]
+    assert len(probes) == 14 and not any(e["in_pool"] for e in probes)    # 7 aims x 2 powers
+    df = read_records(out)
+    assert not df[df["kind"] == "train"]["kicker"].isin([e["name"] for e in probes]).any()
+    h = summary["headline"]
+    # no kicker does better against the mixture than the league's best: a probe may
+    assert h["keeper_mix_worst_case_all"] <= h["value"] + 1e-9
+    assert h["latest_keeper_worst_case_all"] <= h["latest_keeper_worst_case"] + 1e-9
+
     md = write_league_report(out, tmp_path / "report")
     text = md.read_text()
     for needle in ("League value", "command:", "seeds: 5", "commit:", "Nash mixtures",
-                   "Payoff matrix", "Ratings", "Bradley-Terry", "Sides of the latest keeper"):
+                   "guarantees", "Payoff matrix", "every pure shot", "Ratings", "Bradley-Terry",
+                   "Sides of the latest keeper"):
         assert needle in text, needle
-    assert (tmp_path / "report" / "league_payoff.png").stat().st_size > 0
-    assert (tmp_path / "report" / "league_exploitability.png").stat().st_size > 0
+    for name in ("league_payoff.png", "league_payoff_shots.png", "league_exploitability.png"):
+        assert (tmp_path / "report" / name).stat().st_size > 0
+    matrix = pd.read_csv(tmp_path / "report" / "league_payoff.csv")
+    assert len(matrix) == 4 * (4 + 14) and matrix["trials"].sum() == (df["kind"] == "eval").sum()
 
 
 def test_the_command_runs_a_league_from_toml(tmp_path, capsys):

@@ -4,6 +4,7 @@ module:Class from a folder, and installed, found by its entry point."""
 from __future__ import annotations
 
 import re
+import sys
 import textwrap
 from pathlib import Path
 
@@ -26,12 +27,14 @@ def example_source() -> str:
 
 
 @pytest.fixture
-def plugin_folder(tmp_path, monkeypatch) -> Path:
+def plugin_folder(tmp_path, monkeypatch):
     folder = tmp_path / "site"
     folder.mkdir()
-    (folder / "my_kickers.py").write_text(example_source(), encoding="utf-8")
+    (folder / "corner_picker.py").write_text(example_source(), encoding="utf-8")
     monkeypatch.syspath_prepend(str(folder))
-    return folder
+    yield folder
+    for name in ("corner_picker", "bad_kickers"):     # other tests may write modules so named
+        sys.modules.pop(name, None)
 
 
 def plugin_league(spec: str) -> dict:
@@ -60,7 +63,7 @@ def check_it_played_and_learnt(out: Path) -> None:
 
 
 def test_a_plugin_by_module_and_class(plugin_folder, tmp_path):
-    cfg = parse_league_config(plugin_league("my_kickers:CornerPicker"))
+    cfg = parse_league_config(plugin_league("corner_picker:CornerPicker"))
     summary = League(cfg, tmp_path / "league", progress=False).run()
     assert summary["status"] == "done"
     check_it_played_and_learnt(tmp_path / "league")
@@ -68,12 +71,12 @@ def test_a_plugin_by_module_and_class(plugin_folder, tmp_path):
 
 def test_an_installed_plugin_by_its_entry_point(plugin_folder, tmp_path):
     # what `pip install` of a package declaring the entry point leaves on sys.path
-    dist = plugin_folder / "my_kickers-0.1.dist-info"
+    dist = plugin_folder / "corner_picker-0.1.dist-info"
     dist.mkdir()
     (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: my-kickers\nVersion: 0.1\n")
     (dist / "entry_points.txt").write_text(textwrap.dedent("""\
         [penaltyzoo.kickers]
-        corner-picker = my_kickers:CornerPicker
+        corner-picker = corner_picker:CornerPicker
         """))
     assert "corner-picker" in registered_names("kicker")
     cfg = parse_league_config(plugin_league("corner-picker"))

@@ -3,6 +3,8 @@ a worker that dies has its task run again.  Skipped where Ray is not installed."
 
 from __future__ import annotations
 
+import sys
+
 import pytest
 
 ray = pytest.importorskip("ray")
@@ -15,6 +17,12 @@ try:
     from tests.test_league import assert_same_league, dying_league
 except ImportError:  # pragma: no cover - run from inside tests/
     from test_league import assert_same_league, dying_league
+
+
+@pytest.fixture(autouse=True)
+def _forget_plugin_modules():
+    yield
+    sys.modules.pop("dying_kicker", None)
 
 
 def test_ray_gives_the_serial_league_and_survives_a_dead_worker(tmp_path, monkeypatch):

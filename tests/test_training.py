@@ -213,7 +213,9 @@ def plugin_dir(tmp_path, monkeypatch):
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(tmp_path), os.environ.get(
         "PYTHONPATH", "")]))
-    return tmp_path
+    yield tmp_path
+    for name in ("my_kickers", "bad_kickers"):     # the next test's tmp folder is another
+        sys.modules.pop(name, None)
 
 
 def test_module_class_kicker_plays_through_eval_and_train(plugin_dir, capsys):
