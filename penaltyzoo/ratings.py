@@ -23,8 +23,8 @@ def _model(name: str) -> Any:
     try:
         from openskill import models
     except ImportError:
-        raise RuntimeError("league ratings need OpenSkill: pip install 'penaltyzoo[ratings]'"
-                           ) from None
+        raise RuntimeError("league ratings need OpenSkill, a dependency of penaltyzoo: "
+                           "pip install 'openskill>=6'") from None
     if not hasattr(models, name):
         valid = ", ".join(m.__name__ for m in models.MODELS)
         raise ValueError(f"unknown OpenSkill model {name!r}; valid: {valid}")
