@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -30,7 +29,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from penaltyzoo.agent import AgentContext, BaseAgent
+from penaltyzoo.agent import AgentContext, BaseAgent, atomic_write_text
 
 POLICIES = ("thompson", "ucb", "epsilon")
 FROZEN_POLICIES = ("greedy", "sample")
@@ -169,10 +168,7 @@ class BanditKicker(BaseAgent):
                    "policy": self.policy, "trials": self.trials,
                    "tables": {k: v.tolist() for k, v in self.tables.items()},
                    "rng": self.rng.bit_generator.state}
-        path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(json.dumps(payload), encoding="utf-8")
-        os.replace(tmp, path)
+        atomic_write_text(Path(path), json.dumps(payload))
 
     def load(self, path: str | Path) -> None:
         path = Path(path)

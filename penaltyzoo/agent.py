@@ -129,7 +129,7 @@ class BaseAgent:
         Learners override this with their weights and the rest."""
         payload = {"format": "penaltyzoo-agent-rng", "name": self.name,
                    "rng": self.rng.bit_generator.state}
-        _atomic_write_text(Path(path), json.dumps(payload))
+        atomic_write_text(Path(path), json.dumps(payload))
 
     def load(self, path: str | Path) -> None:
         path = Path(path)
@@ -145,7 +145,7 @@ class BaseAgent:
                              f"checkpoint: {err}") from None
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
+def atomic_write_text(path: Path, text: str) -> None:
     """Write then rename, so an interrupted save never leaves half a file."""
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(text, encoding="utf-8")

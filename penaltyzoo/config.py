@@ -25,6 +25,19 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 
+def check_env_keys(value: dict[str, Any]) -> dict[str, Any]:
+    """A config's ``env`` table: keyword arguments of raw_env, render_mode excepted."""
+    from .env import raw_env
+
+    valid = [p for p in inspect.signature(raw_env.__init__).parameters if p != "self"]
+    unknown = sorted(set(value) - set(valid))
+    if unknown:
+        raise ValueError(f"unknown env key(s) {unknown}; valid keys: {', '.join(valid)}")
+    if "render_mode" in value:
+        raise ValueError("env.render_mode is set by the command (render), not the config")
+    return value
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -110,15 +123,7 @@ class Config(_Strict):
     @field_validator("env")
     @classmethod
     def _env_keys(cls, value: dict[str, Any]) -> dict[str, Any]:
-        from .env import raw_env
-
-        valid = [p for p in inspect.signature(raw_env.__init__).parameters if p != "self"]
-        unknown = sorted(set(value) - set(valid))
-        if unknown:
-            raise ValueError(f"unknown env key(s) {unknown}; valid keys: {', '.join(valid)}")
-        if "render_mode" in value:
-            raise ValueError("env.render_mode is set by the command (render), not the config")
-        return value
+        return check_env_keys(value)
 
     @model_validator(mode="after")
     def _unique_phase_names(self) -> Config:

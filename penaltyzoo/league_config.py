@@ -12,7 +12,6 @@ over ``eval_trials`` trials for the payoff matrix.  Errors name the key and the 
 
 from __future__ import annotations
 
-import inspect
 import sys
 from collections.abc import Mapping
 from pathlib import Path
@@ -20,7 +19,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from .config import AgentSpec, _format_errors
+from .config import AgentSpec, _format_errors, check_env_keys
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -163,15 +162,7 @@ class LeagueConfig(_Strict):
     @field_validator("env")
     @classmethod
     def _env_keys(cls, value: dict[str, Any]) -> dict[str, Any]:
-        from .env import raw_env
-
-        valid = [p for p in inspect.signature(raw_env.__init__).parameters if p != "self"]
-        unknown = sorted(set(value) - set(valid))
-        if unknown:
-            raise ValueError(f"unknown env key(s) {unknown}; valid keys: {', '.join(valid)}")
-        if "render_mode" in value:
-            raise ValueError("env.render_mode cannot be set in a league")
-        return value
+        return check_env_keys(value)
 
     @field_validator("scenario")
     @classmethod
