@@ -51,13 +51,13 @@ from .agent import build_agent
 from .backends import Backend, make_backend
 from .config import config_to_dict, dump_toml
 from .env import raw_env
-from .league_config import LeagueConfig, Member
+from .league_config import LeagueConfig, Member, load_league_config
 from .league_tasks import AgentPayload, MatchPlan, Task, TaskResult, checkpoint_bytes, run_task
 from .matchmaking import WinRates, choose_opponents
 from .ratings import Ratings
 from .records import RecordWriter, truncate_records
 from .runner import full_record
-from .training import RunExists, _atomic_json, _normalise, _StopFlag, derive_seed
+from .training import RunExists, _atomic_json, _normalise, _StopFlag, derive_seed, read_state
 
 STATE_VERSION = 1
 FINAL_PHASE = "final"
@@ -136,26 +136,20 @@ class League:
         return _normalise({k: v for k, v in d.items() if k != "run"})
 
     def _prepare_dir(self) -> dict[str, Any] | None:
-        import tomllib
-
         cfg_path = self.dir / "config.toml"
         if self.state_path.exists():
             try:
-                saved = tomllib.loads(cfg_path.read_text(encoding="utf-8"))
-            except (OSError, tomllib.TOMLDecodeError) as err:
+                # through today's schema, as a training run's resume does: fields added since
+                # the league began take their defaults on both sides of the comparison
+                saved = config_to_dict(load_league_config(cfg_path))
+            except (OSError, ValueError) as err:
                 raise RunExists(f"{self.dir} holds a league whose config.toml cannot be read "
                                 f"({err}); choose another --out") from None
             if self._identity(saved) != self._identity(self._resolved()):
                 raise RunExists(
                     f"{self.dir} holds a league of a different config or seed; resume it with "
                     f"`penaltyzoo league {cfg_path} --out {self.dir}` or choose another --out")
-            try:
-                state = json.loads(self.state_path.read_text(encoding="utf-8"))
-            except json.JSONDecodeError as err:
-                raise RunExists(f"{self.state_path} is corrupt ({err})") from None
-            if state.get("version") != STATE_VERSION or state.get("kind") != "league":
-                raise RunExists(f"{self.state_path} is not a league state of this version")
-            return state
+            return read_state(self.state_path, STATE_VERSION, kind="league")
         if self.dir.exists() and any(self.dir.iterdir()):
             raise RunExists(f"{self.dir} exists and is not a league folder; choose another --out")
         self.ckpt_dir.mkdir(parents=True, exist_ok=True)

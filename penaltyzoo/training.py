@@ -79,6 +79,17 @@ class _StopFlag:
             signal.signal(sig, old)
 
 
+def read_state(path: Path, version: int, kind: str | None = None) -> dict[str, Any]:
+    """The state.json of an interrupted run (or league), or RunExists saying what is wrong."""
+    try:
+        state = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as err:
+        raise RunExists(f"{path} is corrupt ({err})") from None
+    if state.get("version") != version or (kind is not None and state.get("kind") != kind):
+        raise RunExists(f"{path} is not a{' ' + kind if kind else ''} state of version {version}")
+    return state
+
+
 def _atomic_json(path: Path, data: Any) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(data, indent=2, default=_plain), encoding="utf-8")
@@ -132,13 +143,7 @@ class TrainingRun:
                 raise RunExists(
                     f"{self.dir} holds a run of a different config or seed; resume it with "
                     f"`penaltyzoo train {cfg_path}` or choose another --out")
-            try:
-                state = json.loads(self.state_path.read_text(encoding="utf-8"))
-            except json.JSONDecodeError as err:
-                raise RunExists(f"{self.state_path} is corrupt ({err})") from None
-            if state.get("version") != STATE_VERSION:
-                raise RunExists(f"{self.state_path} has an unknown state version")
-            return state
+            return read_state(self.state_path, STATE_VERSION)
         if self.dir.exists() and any(self.dir.iterdir()):
             raise RunExists(f"{self.dir} exists and is not a penaltyzoo run folder; "
                             "choose another --out")
