@@ -23,8 +23,14 @@ which differs from its text in three ways:
 3. terminal transitions are not masked (the index is added after a goal or a save too).
 
 Options beyond the thesis: Double DQN, n-step returns, gradient clipping, other losses and
-optimisers, a linear epsilon schedule, and mirror augmentation (every transition stored also as
-its left-right reflection).
+optimisers, a linear epsilon schedule, mirror augmentation (every transition stored also as
+its left-right reflection) and a mirror-equivariant Q-network (``symmetric``).  Augmentation
+only teaches the network the pitch's symmetry, and a keeper trained with it can still end with a
+weak side; the equivariant network has it by construction:
+``Q(s, a) = (f(s)[a] + f(mirror s)[mirror a]) / 2`` for the MLP ``f``, so
+``Q(mirror s, mirror a) = Q(s, a)`` for every weight, and against a symmetric kicker the left and
+right save rates can differ only by chance (ties, in exactly symmetric states, go to the lower
+action index, which only a shot straight at the centre meets).
 
 Speed: a simulator step costs about 10 us and a torch forward call about 100 us, so acting never
 calls torch.  The keeper keeps a numpy copy of the Q-network's weights, refreshed after each
@@ -105,6 +111,10 @@ class DQNConfig:
     epsilon_end: float = 0.05
     epsilon_decay_trials: int = 1000
     mirror: bool = False                # also store every transition reflected left-right
+    # A mirror-equivariant Q-network: Q(s, a) is the mean of the MLP's Q(s, a) and its
+    # Q(mirror s, mirror a), so the greedy policy of a reflected state is the reflected action,
+    # exactly, whatever the weights: the keeper cannot learn a weak side (module docstring).
+    symmetric: bool = False
     # Rewards are multiplied by this before they are stored: the thesis's +-500 outcome makes
     # Q-values of hundreds, which a regression with a small learning rate fits slowly.
     reward_scale: float = 1.0
@@ -150,7 +160,7 @@ class DQNConfig:
         need(self.init in ("torch", "glorot"), "init", "one of ['torch', 'glorot']")
         need(self.epsilon_schedule in EPSILON_SCHEDULES, "epsilon_schedule",
              f"one of {list(EPSILON_SCHEDULES)}")
-        for name in ("double", "mirror", "published_code_defects"):
+        for name in ("double", "mirror", "symmetric", "published_code_defects"):
             need(isinstance(getattr(self, name), bool), name, "True or False")
         need(not (self.double and self.published_code_defects), "double",
              "False when published_code_defects is on (the published target has no Double DQN)")
@@ -242,6 +252,25 @@ def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -
     return x @ W + b
 
 
+def _reflection_matrix(mirror: Any, space: gym.spaces.Box, dim: int) -> np.ndarray:
+    """The reflection of flattened observations as a matrix ``M`` (``mirror(x) = x @ M``), so a
+    whole batch is reflected in one product.  ``ValueError`` unless ``mirror`` is linear and its
+    own inverse, as a left-right reflection of positions, velocities or bins is."""
+    shape = tuple(space.shape)
+
+    def flat_mirror(x: np.ndarray) -> np.ndarray:
+        return np.asarray(mirror(x.reshape(shape)), np.float64).reshape(-1)
+
+    matrix = np.stack([flat_mirror(e) for e in np.eye(dim)])
+    probes = np.random.default_rng(0).uniform(-1.0, 1.0, (8, dim))
+    linear = all(np.allclose(flat_mirror(x), x @ matrix, atol=1e-6) for x in probes)
+    if not (linear and np.allclose(matrix @ matrix, np.eye(dim), atol=1e-6)):
+        raise ValueError("symmetric=True needs a linear observation reflection that is its own "
+                         "inverse (a signed permutation of the features); this context's "
+                         "mirror_observation is not")
+    return matrix.astype(np.float32)
+
+
 # --------------------------------------------------------------------------- the keeper
 
 
@@ -270,6 +299,9 @@ class DQNKeeper(BaseAgent):
         self._weights: list[tuple[np.ndarray, np.ndarray]] = []
         self._online_params: list[nn.Parameter] = []
         self._target_params: list[nn.Parameter] = []
+        self._reflect = None
+        self._reflect_action: np.ndarray | None = None
+        self._reflect_action_t: torch.Tensor | None = None
 
     # ------------------------------------------------------------------ setup
 
@@ -287,12 +319,13 @@ class DQNKeeper(BaseAgent):
             )
         n_actions = int(context.action_space.n)
         mirror_obs = mirror_act = None
-        if cfg.mirror:
+        if cfg.mirror or cfg.symmetric:
             mirror_obs, mirror_act = context.mirror_observation, context.mirror_action
+            option = "mirror" if cfg.mirror else "symmetric"
             if mirror_obs is None or mirror_act is None:
                 raise ValueError(
-                    "mirror=True needs context.mirror_observation and context.mirror_action; "
-                    "this environment gives none"
+                    f"{option}=True needs context.mirror_observation and "
+                    "context.mirror_action; this environment gives none"
                 )
             if sorted(int(a) for a in mirror_act) != list(range(n_actions)):
                 raise ValueError(
@@ -309,8 +342,17 @@ class DQNKeeper(BaseAgent):
         q_network, target_network = self._build_networks(context.seed)
         replay = ReplayBuffer(
             cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
-            mirror_observation=mirror_obs, mirror_action=mirror_act,
+            mirror_observation=mirror_obs if cfg.mirror else None,
+            mirror_action=mirror_act if cfg.mirror else None,
         )
+        # The reflections the equivariant network averages over (None: a plain MLP).
+        self._reflect = None
+        if cfg.symmetric:
+            matrix = _reflection_matrix(mirror_obs, context.observation_space, self.obs_dim)
+            self._reflect = lambda x: x @ matrix
+        self._reflect_action = (np.asarray(mirror_act, np.int64) if cfg.symmetric else None)
+        self._reflect_action_t = (None if self._reflect_action is None
+                                  else torch.from_numpy(self._reflect_action))
         self._attach(q_network, target_network, self._make_optimizer(q_network), replay)
         self.steps = self.trials = self.updates = 0
         self.last_loss = None
@@ -373,7 +415,28 @@ class DQNKeeper(BaseAgent):
         """Q(s, .) from the numpy copy of the Q-network."""
         self._require_setup()
         x = np.asarray(observation, dtype=np.float32).reshape(-1)
-        return numpy_forward(self._weights, x)
+        return self._numpy_q(x)
+
+    def _numpy_q(self, x: np.ndarray) -> np.ndarray:
+        """Q of one observation or a batch from the numpy weights; equivariant if symmetric."""
+        q = numpy_forward(self._weights, x)
+        if self._reflect is None:
+            return q
+        return 0.5 * (q + numpy_forward(self._weights, self._reflect(x))[..., self._reflect_action])
+
+    def _torch_q(self, params: list[torch.Tensor], x: torch.Tensor,
+                 x_reflected: torch.Tensor | None) -> torch.Tensor:
+        """Q of a batch; with the reflected batch given, the equivariant mean (one forward)."""
+        if x_reflected is None:
+            return mlp_forward(params, x)
+        both = mlp_forward(params, torch.cat((x, x_reflected)))
+        n = x.shape[0]
+        return 0.5 * (both[:n] + both[n:][:, self._reflect_action_t])
+
+    def _reflected(self, x: np.ndarray) -> torch.Tensor | None:
+        if self._reflect is None:
+            return None
+        return torch.from_numpy(np.ascontiguousarray(self._reflect(x), dtype=np.float32))
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
         """Epsilon-greedy while training (uniform in warm-up), greedy after ``train(False)``."""
@@ -425,11 +488,14 @@ class DQNKeeper(BaseAgent):
     def _update(self) -> None:
         """One gradient step on a sampled batch, then the soft target update."""
         cfg = self.config
+        batch = self.replay.sample(cfg.batch_size)
+        obs_r, next_obs_r = self._reflected(batch[0]), self._reflected(batch[3])
         obs, actions, rewards, next_obs, terminated, discounts = (
-            torch.from_numpy(a) for a in self.replay.sample(cfg.batch_size)
+            torch.from_numpy(a) for a in batch
         )
-        targets = self._td_targets(rewards, next_obs, terminated, discounts)
-        q = mlp_forward(self._online_params, obs).gather(1, actions.unsqueeze(1)).squeeze(1)
+        targets = self._td_targets(rewards, next_obs, terminated, discounts, next_obs_r)
+        q = self._torch_q(self._online_params, obs, obs_r).gather(
+            1, actions.unsqueeze(1)).squeeze(1)
         if cfg.loss == "sse":
             loss = (q - targets).pow(2).sum()
         elif cfg.loss == "mse":
@@ -455,17 +521,19 @@ class DQNKeeper(BaseAgent):
         next_obs: torch.Tensor,
         terminated: torch.Tensor,
         discounts: torch.Tensor,
+        next_obs_reflected: torch.Tensor | None = None,
     ) -> torch.Tensor:
         if self.config.published_code_defects:
             # The published code: the index of the online network's best next action, as a
             # float, instead of its value; no target network; no terminal mask.
-            best_index = mlp_forward(self._online_params, next_obs).argmax(dim=1).to(
-                rewards.dtype)
+            best_index = self._torch_q(self._online_params, next_obs,
+                                       next_obs_reflected).argmax(dim=1).to(rewards.dtype)
             return rewards + discounts * best_index
-        next_q_target = mlp_forward(self._target_params, next_obs)
+        next_q_target = self._torch_q(self._target_params, next_obs, next_obs_reflected)
         if self.config.double:
             # Double DQN: the online network chooses, the target network evaluates.
-            best = mlp_forward(self._online_params, next_obs).argmax(dim=1, keepdim=True)
+            best = self._torch_q(self._online_params, next_obs, next_obs_reflected).argmax(
+                dim=1, keepdim=True)
             next_value = next_q_target.gather(1, best).squeeze(1)
         else:
             next_value = next_q_target.max(dim=1).values
@@ -480,11 +548,13 @@ class DQNKeeper(BaseAgent):
     ) -> np.ndarray:
         """The TD targets of a batch (as the updates compute them), for inspection and tests."""
         self._require_setup()
+        next_obs = np.asarray(next_obs, np.float32)
         return self._td_targets(
             torch.as_tensor(np.asarray(rewards, np.float32)),
-            torch.as_tensor(np.asarray(next_obs, np.float32)),
+            torch.as_tensor(next_obs),
             torch.as_tensor(np.asarray(terminated, np.bool_)),
             torch.as_tensor(np.asarray(discounts, np.float32)),
+            self._reflected(next_obs),
         ).numpy()
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
@@ -520,7 +590,7 @@ class DQNKeeper(BaseAgent):
             x = np.maximum(x @ w + b, 0.0)
             dead.append(float((x.max(axis=0) <= 0.0).mean()))
         # a collapsed policy answers every state with the same action
-        greedy = np.argmax(numpy_forward(self._weights, obs), axis=1)
+        greedy = np.argmax(self._numpy_q(obs), axis=1)
         top_share = float(np.bincount(greedy, minlength=self.n_actions).max() / len(greedy))
         return {"dead_units": dead, "greedy_top_action_share": top_share,
                 "sampled": int(len(obs))}
@@ -600,8 +670,10 @@ class DQNKeeper(BaseAgent):
         cfg = self.config
         mine = {"obs_dim": self.obs_dim, "n_actions": self.n_actions, "hidden": list(cfg.hidden),
                 "optimizer": cfg.optimizer, "buffer_size": cfg.buffer_size,
-                "n_step": cfg.n_step, "gamma": cfg.gamma}
-        theirs = {"obs_dim": ckpt["obs_dim"], "n_actions": ckpt["n_actions"]}
+                "n_step": cfg.n_step, "gamma": cfg.gamma, "symmetric": cfg.symmetric}
+        # symmetric changes what the weights mean; checkpoints from before it have none
+        theirs = {"obs_dim": ckpt["obs_dim"], "n_actions": ckpt["n_actions"],
+                  "symmetric": saved.get("symmetric", False)}
         theirs.update({k: saved.get(k) for k in mine if k not in theirs})
         if isinstance(theirs["hidden"], tuple):
             theirs["hidden"] = list(theirs["hidden"])

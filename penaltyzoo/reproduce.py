@@ -51,6 +51,10 @@ ABLATIONS: list[tuple[str, dict[str, Any], dict[str, Any]]] = [
     ("unscaled rewards (+-500)", {}, {"reward_scale": 1.0}),
 ]
 ABLATED = ["beyond-shaped", "beyond-sparse-direct"]
+# The curriculum keeper's symmetric network against the augmentation it replaces: the left-right
+# target is about the weak side, so this ablation is judged by the side test as well.
+SIDE_ABLATION = ("beyond-sparse-curriculum", "mirror augmentation instead of a symmetric network",
+                 {}, {"symmetric": False, "mirror": True})
 # A test of one explanation of the gap: the published code's Keras initialisation.
 EXTRA = [("thesis-shaped", "glorot", "Keras initialisation (Glorot weights, zero biases)",
           {}, {"init": "glorot"})]
@@ -174,6 +178,9 @@ def reproduce(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
                 path = _derived_config(plan[base], derived_dir, _slug(label), env, dqn)
                 plan[path.stem] = path
                 ablation_rows.append((base, label, path.stem))
+    base, label, env, dqn = SIDE_ABLATION
+    side_ablation = _derived_config(plan[base], derived_dir, _slug(label), env, dqn).stem
+    plan[side_ablation] = derived_dir / f"{side_ablation}.toml"
     extra_rows = []
     for base, suffix, label, env, dqn in EXTRA:
         path = _derived_config(plan[base], derived_dir, suffix, env, dqn)
@@ -328,6 +335,7 @@ def write_reproduction(out: Path, runs: Path, seeds: Sequence[int], aggs: dict[s
 
     md += ["## Targets for going past the thesis", ""]
     md += _targets(a, oracle_rate, _pooled_side_test(runs, "beyond-sparse-curriculum", seeds))
+    md += _side_ablation_section(a, runs, seeds)
 
     md += ["## Every config", "", _table(
         ["config", "runs", "failed", "trials to criterion, mean (median, IQR)",
@@ -359,6 +367,29 @@ def write_reproduction(out: Path, runs: Path, seeds: Sequence[int], aggs: dict[s
     path = out / "thesis-reproduction.md"
     path.write_text("\n".join(md) + "\n", encoding="utf-8")
     return path
+
+
+def _side_ablation_section(a: dict[str, Any], runs: Path, seeds: Sequence[int]) -> list[str]:
+    base, label, _, _ = SIDE_ABLATION
+    ablated = f"{base}--{_slug(label)}"
+    rows = []
+    for name, what in ((base, "symmetric Q-network (the config)"), (ablated, label)):
+        side = _pooled_side_test(runs, name, seeds)
+        pooled = side["pooled"]
+        rows.append([what, _trials(a[name]), _acc(a[name]),
+                     f"{_pct(pooled.get('save_rate_left', math.nan))} / "
+                     f"{_pct(pooled.get('save_rate_right', math.nan))}",
+                     f"{side['significant_seeds']} of {side['seeds']}",
+                     f"{pooled.get('weak_side')} (p={pooled.get('p_value', math.nan):.3g})"])
+    return ["### The weak side: a symmetric network against mirror augmentation", "",
+            f"`{base}` with its mirror-equivariant Q-network (`symmetric = true`: Q(s, a) is "
+            "the mean of the MLP's Q(s, a) and Q(mirror s, mirror a), so a reflected state "
+            "gets the reflected greedy action whatever the weights), and the same config with "
+            "mirror augmentation of the replay instead, under the same seeds. Save rates by "
+            "side are pooled over every seed's evaluation; a seed is one-sided when its own "
+            "Fisher test, Holm-adjusted across seeds, is significant at 0.05.", "",
+            _table(["keeper", "trials to criterion", "accuracy", "saves left / right",
+                    "seeds one-sided", "pooled weak side"], rows), ""]
 
 
 def _targets(a: dict[str, Any], oracle_rate: float, side: dict[str, Any]) -> list[str]:

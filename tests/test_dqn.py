@@ -617,3 +617,84 @@ def test_matrix_observations_are_flattened():
         keeper.learn(obs, keeper.act(obs, {}), 1.0, obs, t % 3 == 2, False)
     assert keeper.updates > 0 and len(keeper.replay) == 2 * 9  # the 10th step is pending
     assert keeper.replay.obs[1].reshape(5, 5)[1, 4] == 1.0  # the reflection, flattened
+
+
+# --------------------------------------------------------------------------- symmetric
+
+
+def _equivariance_gap(keeper: DQNKeeper, observations: np.ndarray, reflect, perm) -> float:
+    q = np.stack([keeper.q_values(o) for o in observations])
+    q_reflected = np.stack([keeper.q_values(reflect(o)) for o in observations])
+    return float(np.abs(q_reflected[:, perm] - q).max())
+
+
+@pytest.mark.parametrize("trained", [False, True])
+def test_symmetric_network_is_equivariant_before_and_after_training(trained):
+    perm = (1, 0, 2)
+    keeper = make_keeper(seed=3, context_kw={"n_actions": 3, **CORRIDOR_MIRROR}, symmetric=True,
+                         warmup_steps=20, train_every=1, lr=0.01)
+    if trained:
+        run_steps(keeper, Corridor(seed=1), 300)
+        assert keeper.updates > 0
+    observations = np.random.default_rng(0).random((50, OBS_DIM)).astype(np.float32)
+    assert _equivariance_gap(keeper, observations, corridor_mirror, perm) < 1e-5
+    keeper.train(False)
+    for o in observations:  # the greedy action of the reflection is the reflected action
+        a, b = keeper.act(o), keeper.act(corridor_mirror(o))
+        q = keeper.q_values(o)
+        if abs(q[0] - q[1]) > 1e-5:   # no tie between the two reflected actions
+            assert b == perm[a]
+
+
+def test_a_plain_network_trained_the_same_way_is_not_equivariant():
+    # the test above can fail: without symmetric the same run is far from equivariant
+    keeper = make_keeper(seed=3, context_kw={"n_actions": 3, **CORRIDOR_MIRROR},
+                         warmup_steps=20, train_every=1, lr=0.01)
+    run_steps(keeper, Corridor(seed=1), 300)
+    observations = np.random.default_rng(0).random((50, OBS_DIM)).astype(np.float32)
+    assert _equivariance_gap(keeper, observations, corridor_mirror, (1, 0, 2)) > 1e-2
+
+
+def test_symmetric_updates_use_the_same_q_as_acting():
+    keeper = make_keeper(seed=3, context_kw={"n_actions": 3, **CORRIDOR_MIRROR}, symmetric=True,
+                         warmup_steps=20, train_every=1, lr=0.01, gamma=0.5)
+    run_steps(keeper, Corridor(seed=1), 100)
+    keeper._sync_weights()
+    next_obs = np.random.default_rng(1).random((8, OBS_DIM)).astype(np.float32)
+    with torch.no_grad():
+        keeper.target_network.load_state_dict(keeper.q_network.state_dict())
+    targets = keeper.td_targets(np.zeros(8), next_obs, np.zeros(8, bool), np.ones(8))
+    expected = np.stack([keeper.q_values(o) for o in next_obs]).max(axis=1)
+    assert np.allclose(targets, expected, atol=1e-5)
+
+
+def test_symmetric_needs_the_contexts_reflections_and_checkpoints_must_match(tmp_path):
+    with pytest.raises(ValueError, match="symmetric"):
+        make_keeper(symmetric=True)
+    keeper = make_keeper(context_kw={"n_actions": 3, **CORRIDOR_MIRROR}, symmetric=True)
+    keeper.save(tmp_path / "k.pt")
+    plain = make_keeper(context_kw={"n_actions": 3, **CORRIDOR_MIRROR})
+    with pytest.raises(ValueError, match="symmetric True"):
+        plain.load(tmp_path / "k.pt")
+
+
+def test_symmetric_keeper_in_the_penalty_env_is_equivariant():
+    import penaltyzoo
+    from penaltyzoo.agent import agent_context
+
+    for observation in ("kinematic", "thesis"):
+        env = penaltyzoo.raw_env(keeper_observation=observation)
+        context = agent_context(env, "keeper", seed=0)
+        keeper = DQNKeeper(symmetric=True, hidden=(16, 16))
+        keeper.setup(context)
+        space = context.observation_space
+        observations = np.stack([space.sample() for _ in range(40)])
+        perm = np.asarray(context.mirror_action)
+        assert _equivariance_gap(keeper, observations, context.mirror_observation, perm) < 1e-5
+
+
+def test_symmetric_refuses_a_reflection_that_is_not_linear():
+    context_kw = {"n_actions": 3, "mirror_observation": lambda o: np.abs(o)[::-1],
+                  "mirror_action": (1, 0, 2)}
+    with pytest.raises(ValueError, match="linear observation reflection"):
+        make_keeper(context_kw=context_kw, symmetric=True)
