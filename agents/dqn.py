@@ -32,10 +32,14 @@ weak side; the equivariant network has it by construction:
 right save rates can differ only by chance (ties, in exactly symmetric states, go to the lower
 action index, which only a shot straight at the centre meets).
 
-Speed: a simulator step costs about 10 us and a torch forward call about 100 us, so acting never
-calls torch.  The keeper keeps a numpy copy of the Q-network's weights, refreshed after each
-round of updates, and acts with a numpy forward pass (``np.maximum(x @ W + b, 0)`` per layer).
-Torch runs only inside the updates, once every ``train_every`` steps.
+Speed: a simulator step costs about 10 us, a torch forward call about 100 us and a torch update
+of the thesis's network about 400 us, nearly all of it per-call overhead.  So the networks'
+parameters live in flat numpy vectors that the torch modules share (``agents/numpy_net.py``):
+the keeper acts with a numpy forward pass (``np.maximum(x @ W + b, 0)`` per layer), computes TD
+targets and the soft target update (one ``lerp`` of two vectors) in numpy, and with
+``backend="numpy"`` (the default) also the loss's gradient and the optimiser step, with torch's
+arithmetic.  ``backend="torch"`` takes the gradient with autograd and steps the torch optimiser
+instead: the same update to float32 precision (a test checks it), ten times slower here.
 
 Checkpoints (``save``/``load``) hold only tensors and python primitives, are written atomically
 and restore everything, replay and random state included, so a resumed run continues
@@ -60,6 +64,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from agents import numpy_net
+from agents.numpy_net import FlatMLP
 from agents.replay import ReplayBuffer
 from penaltyzoo.agent import AgentContext, BaseAgent
 
@@ -77,6 +83,7 @@ CHECKPOINT_VERSION = 1
 OPTIMIZERS = ("adam", "sgd", "rmsprop")
 LOSSES = ("sse", "mse", "huber")
 EPSILON_SCHEDULES = ("published", "linear")
+BACKENDS = ("numpy", "torch")
 
 
 # --------------------------------------------------------------------------- config
@@ -119,6 +126,7 @@ class DQNConfig:
     # Q-values of hundreds, which a regression with a small learning rate fits slowly.
     reward_scale: float = 1.0
     published_code_defects: bool = False  # the published code's TD target (module docstring)
+    backend: str = "numpy"              # who computes gradients and steps: numpy, or torch
     device: str = "cpu"
 
     def __post_init__(self) -> None:
@@ -157,6 +165,7 @@ class DQNConfig:
              "epsilon_published_offset", ">= 1")
         need(self.optimizer in OPTIMIZERS, "optimizer", f"one of {list(OPTIMIZERS)}")
         need(self.loss in LOSSES, "loss", f"one of {list(LOSSES)}")
+        need(self.backend in BACKENDS, "backend", f"one of {list(BACKENDS)}")
         need(self.init in ("torch", "glorot"), "init", "one of ['torch', 'glorot']")
         need(self.epsilon_schedule in EPSILON_SCHEDULES, "epsilon_schedule",
              f"one of {list(EPSILON_SCHEDULES)}")
@@ -379,18 +388,31 @@ class DQNKeeper(BaseAgent):
     def _attach(self, q_network, target_network, optimizer, replay) -> None:
         self.q_network, self.target_network = q_network, target_network
         self.optimizer, self.replay = optimizer, replay
+        # the parameters move into flat numpy vectors that the modules then share
+        self.online, self.target = FlatMLP(q_network), FlatMLP(target_network)
+        self._weights = self.online.weights
+        # the numpy optimiser keeps its state in the torch optimiser's, for checkpoints
+        self._numpy_optimizer = (numpy_net.OPTIMIZERS[self.config.optimizer](self.online,
+                                                                              optimizer)
+                                 if self.config.backend == "numpy" else None)
         # Cached: Module.parameters() walks the module tree, 10 us a call.
         self._online_params = list(q_network.parameters())
         self._target_params = list(target_network.parameters())
         self._sync_weights()
 
     def _sync_weights(self) -> None:
-        """Refresh the numpy copy of the Q-network that act() uses."""
-        self._weights = numpy_weights(self.q_network)
+        """The weights changed: forget the greedy actions computed with the old ones."""
         # greedy actions of observations seen since the last update: the thesis's one-hot
         # observation takes 25 values and the weights change every 50 steps, so most greedy
         # actions are looked up, not computed
         self._greedy_cache: dict[bytes, int] = {}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # a pickled copy holds separate copies of the modules' tensors and the flat vectors:
+        # share them again
+        self.__dict__.update(state)
+        if self.q_network is not None:
+            self._attach(self.q_network, self.target_network, self.optimizer, self.replay)
 
     def _require_setup(self) -> None:
         if self.q_network is None:
@@ -418,11 +440,19 @@ class DQNKeeper(BaseAgent):
         return self._numpy_q(x)
 
     def _numpy_q(self, x: np.ndarray) -> np.ndarray:
-        """Q of one observation or a batch from the numpy weights; equivariant if symmetric."""
-        q = numpy_forward(self._weights, x)
+        """Q of one observation or a batch from the online network; equivariant if symmetric."""
         if self._reflect is None:
-            return q
-        return 0.5 * (q + numpy_forward(self._weights, self._reflect(x))[..., self._reflect_action])
+            return numpy_forward(self._weights, x)
+        return self._q(self.online, x.reshape(1, -1))[0] if x.ndim == 1 else self._q(
+            self.online, x)
+
+    def _q(self, net: FlatMLP, x: np.ndarray) -> np.ndarray:
+        """Q of a batch from a network; with symmetric, the equivariant mean (one forward)."""
+        if self._reflect is None:
+            return numpy_forward(net.weights, x)
+        n = len(x)
+        out = numpy_forward(net.weights, np.concatenate((x, self._reflect(x))))
+        return 0.5 * (out[:n] + out[n:, self._reflect_action])
 
     def _torch_q(self, params: list[torch.Tensor], x: torch.Tensor,
                  x_reflected: torch.Tensor | None) -> torch.Tensor:
@@ -445,7 +475,8 @@ class DQNKeeper(BaseAgent):
         if self.training and (
             self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon
         ):
-            return int(self.rng.integers(self.n_actions))
+            # = rng.integers(n), without its ~2 us of argument handling per call
+            return int(self.rng.random() * self.n_actions)
         key = observation.tobytes() if isinstance(observation, np.ndarray) else None
         cached = self._greedy_cache.get(key) if key is not None else None
         if cached is None:
@@ -488,56 +519,92 @@ class DQNKeeper(BaseAgent):
     def _update(self) -> None:
         """One gradient step on a sampled batch, then the soft target update."""
         cfg = self.config
-        batch = self.replay.sample(cfg.batch_size)
-        obs_r, next_obs_r = self._reflected(batch[0]), self._reflected(batch[3])
-        obs, actions, rewards, next_obs, terminated, discounts = (
-            torch.from_numpy(a) for a in batch
-        )
-        targets = self._td_targets(rewards, next_obs, terminated, discounts, next_obs_r)
-        q = self._torch_q(self._online_params, obs, obs_r).gather(
-            1, actions.unsqueeze(1)).squeeze(1)
-        if cfg.loss == "sse":
-            loss = (q - targets).pow(2).sum()
-        elif cfg.loss == "mse":
-            loss = F.mse_loss(q, targets)
+        obs, actions, rewards, next_obs, terminated, discounts = self.replay.sample(
+            cfg.batch_size)
+        targets = self._td_targets(rewards, next_obs, terminated, discounts)
+        if self._numpy_optimizer is not None:
+            loss = self._numpy_step(obs, actions, targets)
         else:
-            loss = F.huber_loss(q, targets, delta=cfg.huber_delta)
+            loss = self._torch_step(obs, actions, targets)
+        target, online = self.target.theta, self.online.theta
+        target += np.float32(cfg.tau) * (online - target)   # torch.lerp(target, online, tau)
+        self.updates += 1
+        self.last_loss = loss
 
+    def _numpy_step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray) -> float:
+        """The loss's gradient by hand and the optimiser's step, in numpy (module docstring)."""
+        cfg = self.config
+        n = len(obs)
+        rows = np.arange(n)
+        x = obs if self._reflect is None else np.concatenate((obs, self._reflect(obs)))
+        out, inputs = self.online.forward(x)
+        if self._reflect is None:
+            q = out[rows, actions]
+        else:
+            reflected = self._reflect_action[actions]
+            q = 0.5 * (out[rows, actions] + out[n + rows, reflected])
+        err = q - targets
+        if cfg.loss == "sse":
+            loss, dq = float(np.dot(err, err)), 2.0 * err
+        elif cfg.loss == "mse":
+            loss, dq = float(np.dot(err, err)) / n, err * np.float32(2.0 / n)
+        else:
+            delta = np.float32(cfg.huber_delta)
+            a = np.abs(err)
+            loss = float(np.where(a < delta, 0.5 * err * err, delta * (a - 0.5 * delta)).mean())
+            dq = np.clip(err, -delta, delta) / np.float32(n)
+        grad_out = np.zeros_like(out)
+        if self._reflect is None:
+            grad_out[rows, actions] = dq
+        else:
+            grad_out[rows, actions] = 0.5 * dq
+            grad_out[n + rows, reflected] = 0.5 * dq
+        grad = self.online.backward(inputs, grad_out)
+        if cfg.grad_clip is not None:
+            numpy_net.clip_grad_norm(grad, cfg.grad_clip)
+        self._numpy_optimizer.step()
+        return loss
+
+    def _torch_step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray) -> float:
+        """The same step with torch's autograd and optimiser (``backend="torch"``)."""
+        cfg = self.config
+        q = self._torch_q(self._online_params, torch.from_numpy(obs), self._reflected(obs))
+        q = q.gather(1, torch.from_numpy(actions).unsqueeze(1)).squeeze(1)
+        target = torch.from_numpy(targets)
+        if cfg.loss == "sse":
+            loss = (q - target).pow(2).sum()
+        elif cfg.loss == "mse":
+            loss = F.mse_loss(q, target)
+        else:
+            loss = F.huber_loss(q, target, delta=cfg.huber_delta)
         for p in self._online_params:  # = optimizer.zero_grad(set_to_none=True), faster
             p.grad = None
         loss.backward()
         if cfg.grad_clip is not None:
             nn.utils.clip_grad_norm_(self._online_params, cfg.grad_clip)
         self.optimizer.step()
-        with torch.no_grad():  # target <- target + tau * (online - target)
-            torch._foreach_lerp_(self._target_params, self._online_params, cfg.tau)
-        self.updates += 1
-        self.last_loss = float(loss.item())
+        return float(loss.item())
 
-    @torch.no_grad()
     def _td_targets(
         self,
-        rewards: torch.Tensor,
-        next_obs: torch.Tensor,
-        terminated: torch.Tensor,
-        discounts: torch.Tensor,
-        next_obs_reflected: torch.Tensor | None = None,
-    ) -> torch.Tensor:
+        rewards: np.ndarray,
+        next_obs: np.ndarray,
+        terminated: np.ndarray,
+        discounts: np.ndarray,
+    ) -> np.ndarray:
         if self.config.published_code_defects:
             # The published code: the index of the online network's best next action, as a
             # float, instead of its value; no target network; no terminal mask.
-            best_index = self._torch_q(self._online_params, next_obs,
-                                       next_obs_reflected).argmax(dim=1).to(rewards.dtype)
+            best_index = self._q(self.online, next_obs).argmax(axis=1).astype(np.float32)
             return rewards + discounts * best_index
-        next_q_target = self._torch_q(self._target_params, next_obs, next_obs_reflected)
+        next_q_target = self._q(self.target, next_obs)
         if self.config.double:
             # Double DQN: the online network chooses, the target network evaluates.
-            best = self._torch_q(self._online_params, next_obs, next_obs_reflected).argmax(
-                dim=1, keepdim=True)
-            next_value = next_q_target.gather(1, best).squeeze(1)
+            best = self._q(self.online, next_obs).argmax(axis=1)
+            next_value = next_q_target[np.arange(len(best)), best]
         else:
-            next_value = next_q_target.max(dim=1).values
-        return rewards + discounts * (~terminated).to(rewards.dtype) * next_value
+            next_value = next_q_target.max(axis=1)
+        return (rewards + discounts * (~terminated) * next_value).astype(np.float32)
 
     def td_targets(
         self,
@@ -548,14 +615,12 @@ class DQNKeeper(BaseAgent):
     ) -> np.ndarray:
         """The TD targets of a batch (as the updates compute them), for inspection and tests."""
         self._require_setup()
-        next_obs = np.asarray(next_obs, np.float32)
         return self._td_targets(
-            torch.as_tensor(np.asarray(rewards, np.float32)),
-            torch.as_tensor(next_obs),
-            torch.as_tensor(np.asarray(terminated, np.bool_)),
-            torch.as_tensor(np.asarray(discounts, np.float32)),
-            self._reflected(next_obs),
-        ).numpy()
+            np.asarray(rewards, np.float32),
+            np.asarray(next_obs, np.float32),
+            np.asarray(terminated, np.bool_),
+            np.asarray(discounts, np.float32),
+        )
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
         """Count a finished training trial (epsilon decays with these)."""

@@ -189,8 +189,10 @@ def test_thesis_defaults_beat_random_and_follow_the_schedule():
 
 
 def test_learns_the_corridor_with_bootstrapped_n_step_targets():
+    # lr 0.01: at the thesis's 0.1 some seeds lose their ReLU units (results/ measures it), and
+    # this test is about bootstrapping, not that
     keeper = make_keeper(seed=0, context_kw={"n_actions": 3}, warmup_steps=300, train_every=1,
-                         n_step=3)
+                         n_step=3, lr=0.01)
     env = Corridor(seed=0)
     run_steps(keeper, env, 1500)
     assert corridor_success(keeper, env) >= 0.8
@@ -264,10 +266,11 @@ def test_numpy_forward_equals_torch_forward():
     x = np.random.default_rng(0).random((64, OBS_DIM), dtype=np.float32)
     with torch.no_grad():
         expected = keeper.q_network(torch.from_numpy(x)).numpy()
-    np.testing.assert_allclose(numpy_forward(keeper._weights, x), expected, rtol=1e-6, atol=1e-6)
+    # float32 sums in another order: equal to float32 precision
+    np.testing.assert_allclose(numpy_forward(keeper._weights, x), expected, rtol=1e-5, atol=1e-5)
     for row, want in zip(x[:8], expected[:8], strict=True):
-        np.testing.assert_allclose(keeper.q_values(row), want, rtol=1e-6, atol=1e-6)
-    # The copy act() uses is the trained network, refreshed after the last update.
+        np.testing.assert_allclose(keeper.q_values(row), want, rtol=1e-5, atol=1e-5)
+    # The weights act() uses are the trained network's own (shared memory, not a copy).
     fresh = numpy_weights(keeper.q_network)
     assert all(np.array_equal(a[0], b[0]) for a, b in zip(fresh, keeper._weights, strict=True))
 
@@ -698,3 +701,88 @@ def test_symmetric_refuses_a_reflection_that_is_not_linear():
                   "mirror_action": (1, 0, 2)}
     with pytest.raises(ValueError, match="linear observation reflection"):
         make_keeper(context_kw=context_kw, symmetric=True)
+
+
+# --------------------------------------------------------------------------- numpy backend
+
+def _filled_pair(**kw) -> tuple[DQNKeeper, DQNKeeper]:
+    """Two keepers, numpy and torch backend, same seed, the same 200 transitions stored."""
+    pair = []
+    for backend in ("numpy", "torch"):
+        keeper = make_keeper(seed=4, context_kw={"n_actions": 3, **CORRIDOR_MIRROR},
+                             backend=backend, warmup_steps=10**6, **kw)
+        rng = np.random.default_rng(0)
+        for _ in range(200):
+            obs, nxt = rng.random((2, OBS_DIM), dtype=np.float32)
+            keeper.learn(obs, int(rng.integers(3)), float(rng.normal()), nxt,
+                         bool(rng.random() < 0.1), False)
+        pair.append(keeper)
+    return pair[0], pair[1]
+
+
+@pytest.mark.parametrize("kw", [
+    {},                                                      # the thesis's: Adam, sse, lr 0.1
+    {"lr": 0.01, "loss": "mse", "double": True, "n_step": 3},
+    {"lr": 0.01, "loss": "huber", "huber_delta": 0.5, "grad_clip": 0.5},
+    {"lr": 0.001, "optimizer": "rmsprop", "symmetric": True, "hidden": (12, 7, 5)},
+    {"lr": 0.05, "optimizer": "sgd", "loss": "mse", "published_code_defects": True},
+])
+def test_numpy_updates_equal_torch_autograd_updates(kw):
+    fast, slow = _filled_pair(batch_size=16, tau=0.05, **kw)
+    assert fast._numpy_optimizer is not None and slow._numpy_optimizer is None
+    for _ in range(30):
+        fast._update()
+        slow._update()
+        assert fast.last_loss == pytest.approx(slow.last_loss, rel=1e-4, abs=1e-5)
+    np.testing.assert_allclose(fast.online.theta, slow.online.theta, rtol=1e-4, atol=1e-5)
+    np.testing.assert_allclose(fast.target.theta, slow.target.theta, rtol=1e-4, atol=1e-5)
+    # the optimisers' states agree too, as the checkpoints hold them
+    a, b = fast.optimizer.state_dict()["state"], slow.optimizer.state_dict()["state"]
+    assert a.keys() == b.keys()
+    for i in a:
+        for name in a[i]:
+            np.testing.assert_allclose(a[i][name].numpy(), b[i][name].numpy(), rtol=1e-4,
+                                       atol=1e-6)
+    # and the modules see what numpy computed (shared memory)
+    x = torch.rand(4, OBS_DIM)
+    with torch.no_grad():
+        np.testing.assert_allclose(fast.q_network(x).numpy(),
+                                   numpy_forward(fast._weights, x.numpy()), rtol=1e-5, atol=1e-5)
+
+
+def test_a_numpy_checkpoint_resumes_on_either_backend(tmp_path):
+    fast, _ = _filled_pair(lr=0.01)
+    for _ in range(10):
+        fast._update()
+    fast.save(tmp_path / "k.pt")
+    resumed = {}
+    for backend in ("numpy", "torch"):
+        keeper = make_keeper(seed=0, context_kw={"n_actions": 3, **CORRIDOR_MIRROR},
+                             backend=backend, lr=0.01)
+        keeper.load(tmp_path / "k.pt")
+        assert np.array_equal(keeper.online.theta, fast.online.theta)
+        for _ in range(10):
+            keeper._update()
+        resumed[backend] = keeper
+    for _ in range(10):
+        fast._update()
+    assert np.array_equal(resumed["numpy"].online.theta, fast.online.theta)  # bit-identical
+    np.testing.assert_allclose(resumed["torch"].online.theta, fast.online.theta, rtol=1e-4,
+                               atol=1e-5)
+
+
+def test_a_pickled_keeper_still_shares_its_weights_with_its_modules():
+    import pickle
+
+    fast, _ = _filled_pair(lr=0.01)
+    copy = pickle.loads(pickle.dumps(fast))
+    copy._update()
+    assert copy.q_network[0].weight.data_ptr() == copy.online.params[0].data_ptr()
+    np.testing.assert_array_equal(copy.q_network[0].weight.detach().numpy(),
+                                  copy.online.layers[0][0])
+    assert not np.array_equal(copy.online.theta, fast.online.theta)
+
+
+def test_backend_must_be_known():
+    with pytest.raises(ValueError, match="backend must be one of"):
+        DQNKeeper(backend="jax")
