@@ -11,6 +11,15 @@ d. raw_env:   the AEC ``raw_env`` (kick, keeper cycles, dead steps, resets);
 e. env:       ``penaltyzoo.env()`` (the OrderEnforcingWrapper) driven as an agent loop drives it:
               ``agent_iter`` / ``last()`` / ``step``, with resets.
 
+And two floors, the same agent loop over an AEC env that does nothing (no physics, a fixed
+observation, 16 keeper steps a trial, rewards accumulated as PettingZoo's API asks):
+
+f. empty_pz:  through PettingZoo's own ``OrderEnforcingWrapper``;
+g. empty_pzoo: through penaltyzoo's faster subclass of it (the wrapper ``env()`` uses).
+
+The floors say what the API alone costs: (g) + (b) is the least any wrapped AEC env that steps
+pymunk once a cycle can cost, before a line of physics.
+
 Every figure is per keeper cycle (the kick, the dead steps and the resets are counted in the time
 of the loops that have them).  The issue's target is "env step <= 8 bare steps": (e) against (a).
 
@@ -27,8 +36,12 @@ import time
 
 import numpy as np
 import pymunk
+from gymnasium import spaces
+from pettingzoo import AECEnv
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 import penaltyzoo
+from penaltyzoo.env import _OrderEnforcingWrapper
 from penaltyzoo.physics import Simulator
 from penaltyzoo.presets import make_preset
 
@@ -129,6 +142,68 @@ def bench_env(steps: int, shots) -> float:
     return time.perf_counter() - t0
 
 
+class EmptyAEC(AECEnv):
+    """Two agents, no physics: the API's bookkeeping and nothing else."""
+
+    metadata = {"name": "empty_v0", "render_modes": []}
+
+    def __init__(self) -> None:
+        self.possible_agents = [penaltyzoo.KICKER, penaltyzoo.KEEPER]
+        self._obs = np.zeros(9, np.float32)
+        self._observation_space = spaces.Box(-1.0, 1.0, (9,), np.float32)
+        self._action_space = spaces.Discrete(6)
+
+    def observation_space(self, agent: str) -> spaces.Space:
+        return self._observation_space
+
+    def action_space(self, agent: str) -> spaces.Space:
+        return self._action_space
+
+    def observe(self, agent: str) -> np.ndarray:
+        return self._obs
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> None:
+        self.agents = list(self.possible_agents)
+        self.rewards = {a: 0.0 for a in self.agents}
+        self._cumulative_rewards = {a: 0.0 for a in self.agents}
+        self.terminations = {a: False for a in self.agents}
+        self.truncations = {a: False for a in self.agents}
+        self.infos = {a: {} for a in self.agents}
+        self.agent_selection = penaltyzoo.KEEPER
+        self.cycle = 0
+
+    def step(self, action) -> None:
+        agent = self.agent_selection
+        if self.terminations[agent] or self.truncations[agent]:
+            self._was_dead_step(action)
+            return
+        self.cycle += 1
+        self._cumulative_rewards[agent] = 0.0
+        if self.cycle >= 16:
+            self.terminations = {a: True for a in self.agents}
+        self.rewards[agent] = 1.0
+        self._accumulate_rewards()
+
+
+def bench_empty(steps: int, wrapper) -> float:
+    env = wrapper(EmptyAEC())
+    env.reset(seed=0)
+    done = 0
+    t0 = time.perf_counter()
+    while done < steps:
+        for _agent in env.agent_iter():
+            _obs, _reward, terminated, truncated, _info = env.last()
+            if terminated or truncated:
+                env.step(None)
+            else:
+                env.step(0)
+                done += 1
+                if done == steps:
+                    break
+        env.reset()
+    return time.perf_counter() - t0
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=100_000, help="cycles per loop")
@@ -147,6 +222,8 @@ def main(argv: list[str] | None = None) -> dict:
         "simulator": lambda: bench_simulator(n, preset, shots),
         "raw_env": lambda: bench_raw_env(n, shots),
         "env": lambda: bench_env(n, shots),
+        "empty_pz": lambda: bench_empty(n, OrderEnforcingWrapper),
+        "empty_pzoo": lambda: bench_empty(n, _OrderEnforcingWrapper),
     }
     # round-robin, keeping each loop's fastest run: a burst of load elsewhere on the machine
     # then slows one run of every loop rather than every run of one loop
@@ -157,13 +234,18 @@ def main(argv: list[str] | None = None) -> dict:
     us = {name: s / n * 1e6 for name, s in seconds.items()}
     print(f"penaltyzoo env speed: {n} cycles per loop, best of {args.repeat}; "
           f"python {platform.python_version()}, pymunk {pymunk.version}")
-    print(f"{'loop':<10} {'steps/s':>12} {'us/step':>9} {'x bare':>8} {'x minimal':>10}")
+    print(f"{'loop':<11} {'steps/s':>12} {'us/step':>9} {'x bare':>8} {'x minimal':>10}")
     for name in loops:
-        print(f"{name:<10} {n / seconds[name]:>12,.0f} {us[name]:>9.2f} "
+        print(f"{name:<11} {n / seconds[name]:>12,.0f} {us[name]:>9.2f} "
               f"{us[name] / us['bare']:>8.2f} {us[name] / us['minimal']:>10.2f}")
     ratio = us["env"] / us["bare"]
     verdict = "PASS" if ratio <= TARGET_RATIO else "MISS"
     print(f"target: env step <= {TARGET_RATIO:g} bare steps: {ratio:.2f} bare steps -> {verdict}")
+    floor = (us["empty_pzoo"] + us["minimal"]) / us["bare"]
+    print(f"floor: an AEC env that does nothing costs {us['empty_pz'] / us['bare']:.2f} bare steps "
+          f"through PettingZoo's wrapper, {us['empty_pzoo'] / us['bare']:.2f} through "
+          f"penaltyzoo's; with the minimal pymunk cycle, {floor:.2f} bare steps before any "
+          "physics, observation or reward")
     result = {
         "steps": n,
         "repeat": args.repeat,
@@ -173,6 +255,7 @@ def main(argv: list[str] | None = None) -> dict:
         "ratio_vs_minimal": {k: round(v / us["minimal"], 3) for k, v in us.items()},
         "target": f"env step <= {TARGET_RATIO:g} bare steps",
         "env_vs_bare": round(ratio, 3),
+        "floor_vs_bare": round(floor, 3),
         "verdict": verdict,
     }
     assert all(math.isfinite(v) for v in us.values())
