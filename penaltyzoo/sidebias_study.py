@@ -98,6 +98,9 @@ VARIANTS: list[tuple[str, str, str, Callable[[dict[str, Any]], dict[str, Any]] |
      _both(_LEARNS, _weak_side_phase)),
     ("learning-mirror", "remedy", "the learning keeper with mirror-symmetry augmentation of the "
      "replay", _both(_LEARNS, _keeper(mirror=True))),
+    ("learning-symmetric", "remedy", "the learning keeper with a mirror-equivariant Q-network "
+     "(symmetric: a reflected state gets the reflected greedy action by construction)",
+     _both(_LEARNS, _keeper(symmetric=True))),
 ]
 
 
@@ -275,6 +278,7 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
         f"probe found, {after['other side']} had become weak on the other side and "
         f"{after['balanced']} were balanced.")
     lines.append(f"- **Mirror augmentation** (learning keeper): {summary('learning-mirror')}.")
+    lines.append(f"- **A symmetric network** (learning keeper): {summary('learning-symmetric')}.")
     lines.append(f"- **The beyond keeper**: {summary('beyond')}.")
     return lines + [""]
 
