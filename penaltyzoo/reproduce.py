@@ -467,6 +467,10 @@ def _top_share(runs: list[dict[str, Any]]) -> float:
     return float(np.mean(shares)) if shares else math.nan
 
 
+def _passed(agg: dict[str, Any]) -> str:
+    return f"{agg['runs'] - agg['failures']}/{agg['runs']}"
+
+
 def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
     """Each sentence states a measurement and only the conclusion that measurement supports."""
     faithful = a["thesis-shaped"]
@@ -484,7 +488,7 @@ def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
         + f" for the beyond keeper; its greedy policy takes its most common action in "
         f"{_pct(top, 0)} of those states (beyond keeper: {_pct(top_beyond, 0)}). A network that "
         "answers most states with the same dash saves the shots on that side and few others: "
-        f"its accuracy is {_acc(faithful)}, and no run reaches the criterion.")
+        f"its accuracy is {_acc(faithful)}, and {_passed(faithful)} runs reach the criterion.")
     for base, label, name in extra_rows:
         d, p = _compare(by_config, name, base)
         verdict = ("a significant part of the gap" if p < 0.05 and d > 0 else
@@ -492,8 +496,7 @@ def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
         lines.append(
             f"- **Initialisation** ({label}): {_acc(a[name])} against {_acc(a[base])} with "
             f"torch's default ({100 * d:+.1f} points, Welch p = {p:.2g}); "
-            f"{a[name]['runs'] - a[name]['failures']}/{a[name]['runs']} runs reach the "
-            f"criterion: {verdict}.")
+            f"{_passed(a[name])} runs reach the criterion: {verdict}.")
     pub = a["thesis-shaped-published"]
     d, p = _compare(by_config, "thesis-shaped-published", "thesis-shaped")
     lines.append(
@@ -501,11 +504,13 @@ def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
         f"network, no terminal mask, any non-goal counted), with intermediate rewards: "
         f"{_acc(pub)}, against {_acc(faithful)} for the algorithm the text describes "
         f"({100 * d:+.1f} points, Welch p = {p:.2g}); "
-        f"{pub['runs'] - pub['failures']}/{pub['runs']} runs reach the criterion. "
+        f"{_passed(pub)} runs reach the criterion. "
         + ("The defects change the result significantly." if p < 0.05 else
-           "At these seeds the defects make no significant difference: with lr 0.1 neither "
-           "version learns in this simulator, so the defects cannot explain the thesis's "
-           "success here."))
+           "At these seeds the defects make no significant difference"
+           + (": with lr 0.1 both versions end more than 20 points below the oracle in this "
+              "simulator, so the defects cannot explain the thesis's 96.7% here."
+              if max(pub["accuracy_mean"], faithful["accuracy_mean"])
+              < oracle["noise_on"]["save_rate"] - 0.2 else ".")))
     thesis_obs = a.get(THESIS_OBS_ABLATION)
     lines.append(
         f"- **The binned state is not Markov.** The 5 x 5 one-hot of angle and distance "
@@ -513,16 +518,20 @@ def _explanations(a, by_config, oracle, ceiling, extra_rows) -> list[str]:
         f"saves {_pct(ceiling['save_rate'])} of {ceiling['trials']} shots, and the beyond "
         "keeper given the thesis's observation instead of the kinematic one reaches "
         + (_acc(thesis_obs) if thesis_obs else "-")
-        + f", against the oracle's {_pct(oracle['noise_on']['save_rate'])}: the observation "
-        "alone costs a learner most of the way to the physical limit.")
+        + f", against {_acc(a['beyond-shaped'])} with the kinematic observation and the "
+        f"oracle's {_pct(oracle['noise_on']['save_rate'])}"
+        + (f": the observation alone costs the same learner "
+           f"{100 * (a['beyond-shaped']['accuracy_mean'] - thesis_obs['accuracy_mean']):.1f} "
+           "points." if thesis_obs else "."))
     sched = a.get(f"beyond-shaped--{_slug(ABLATIONS[5][0])}")
     if sched is not None:
         lines.append(
             "- **The update schedule.** The thesis's schedule (a batch of 16 every 50 steps, "
             "about 0.02 gradient steps a cycle) with everything else of the beyond keeper: "
-            f"{sched['runs'] - sched['failures']}/{sched['runs']} runs pass, accuracy "
-            f"{_acc(sched)}. Too few updates, besides the learning rate, keep the thesis's "
-            "settings from learning within its budgets.")
+            f"{_passed(sched)} runs pass, accuracy {_acc(sched)}, against "
+            f"{_passed(a['beyond-shaped'])} and {_acc(a['beyond-shaped'])} with the beyond "
+            "keeper's own schedule: the thesis's schedule alone costs "
+            f"{100 * (a['beyond-shaped']['accuracy_mean'] - sched['accuracy_mean']):.1f} points.")
     lines.append(
         "- **The simulator.** Ours checks capture continuously along each cycle (HFO checks at "
         "the end of a cycle), models no catch action and no stamina, and its ball noise is "
