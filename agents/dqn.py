@@ -29,8 +29,8 @@ only teaches the network the pitch's symmetry, and a keeper trained with it can 
 weak side; the equivariant network has it by construction:
 ``Q(s, a) = (f(s)[a] + f(mirror s)[mirror a]) / 2`` for the MLP ``f``, so
 ``Q(mirror s, mirror a) = Q(s, a)`` for every weight, and against a symmetric kicker the left and
-right save rates can differ only by chance (ties, in exactly symmetric states, go to the lower
-action index, which only a shot straight at the centre meets).
+right save rates can differ only by chance.  In a state that is its own reflection a dash and
+its mirror image tie exactly, and the keeper draws between them (``_greedy``).
 
 Speed: a simulator step costs about 10 us, a torch forward call about 100 us and a torch update
 of the thesis's network about 400 us, nearly all of it per-call overhead.  So the networks'
@@ -480,10 +480,27 @@ class DQNKeeper(BaseAgent):
         key = observation.tobytes() if isinstance(observation, np.ndarray) else None
         cached = self._greedy_cache.get(key) if key is not None else None
         if cached is None:
-            cached = int(np.argmax(self.q_values(observation)))
+            cached = self._greedy(observation)
             if key is not None and len(self._greedy_cache) < _GREEDY_CACHE_SIZE:
                 self._greedy_cache[key] = cached
+        if cached.__class__ is tuple:   # tied best actions: draw one each time
+            return cached[int(self.rng.random() * len(cached))]
         return cached
+
+    def _greedy(self, observation: np.ndarray) -> int | tuple[int, ...]:
+        """The best action, or for a symmetric network the tuple of exactly tied best ones.
+
+        A state that is its own reflection (the ball straight ahead in the thesis's centre bin)
+        gives a symmetric network exactly equal Q-values for each dash and its mirror image;
+        ``argmax`` would always take the lower index, the same side every time, and the keeper
+        would have a weak side after all.  Drawing among the tied actions keeps the policy
+        symmetric in distribution.  A plain network has no structural ties, and keeps argmax.
+        """
+        q = self.q_values(observation)
+        if self._reflect is None:
+            return int(np.argmax(q))
+        best = np.flatnonzero(q == q.max())
+        return int(best[0]) if len(best) == 1 else tuple(int(b) for b in best)
 
     # ------------------------------------------------------------------ learning
 

@@ -786,3 +786,25 @@ def test_a_pickled_keeper_still_shares_its_weights_with_its_modules():
 def test_backend_must_be_known():
     with pytest.raises(ValueError, match="backend must be one of"):
         DQNKeeper(backend="jax")
+
+
+def test_symmetric_keeper_draws_between_tied_mirror_actions_in_a_self_symmetric_state():
+    import penaltyzoo
+    from penaltyzoo.agent import agent_context
+
+    env = penaltyzoo.raw_env(keeper_observation="thesis")
+    context = agent_context(env, "keeper", seed=0)
+    keeper = DQNKeeper(symmetric=True)
+    keeper.setup(context)
+    keeper.train(False)
+    one_hot = np.zeros(context.observation_space.shape, np.float32)
+    one_hot.flat[3] = 1.0
+    state = one_hot + context.mirror_observation(one_hot)     # its own reflection
+    assert np.array_equal(context.mirror_observation(state), state)
+    q = keeper.q_values(state)
+    best = int(np.argmax(q))
+    mirror = int(context.mirror_action[best])
+    assert mirror != best and q[mirror] == q[best]            # a structural tie
+    picks = [keeper.act(state) for _ in range(400)]
+    assert set(picks) == {best, mirror}
+    assert 0.4 < picks.count(best) / 400 < 0.6   # argmax would give `best` every time
