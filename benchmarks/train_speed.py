@@ -83,9 +83,13 @@ def main() -> None:
         med_trials = statistics.median(r["criterion_trials"] for r in passed) if passed else None
         med_s = statistics.median(r["criterion_seconds"] for r in passed) if passed else None
         ratio = speed / bare
+        # the target is the thesis's training; beyond-shaped (4 updates of 64 a step) is shown
+        # for comparison
+        verdict = (f"target >= 0.5: {'PASS' if ratio >= 0.5 else 'MISS'}"
+                   if name == "thesis-shaped" else "no target")
         print(f"{name}: bare env {bare:,.0f} steps/s; training {speed:,.0f} steps/s, "
               f"{statistics.median(r['trials_per_s'] for r in runs):,.1f} trials/s; "
-              f"ratio {ratio:.2f} (target >= 0.5: {'PASS' if ratio >= 0.5 else 'MISS'})")
+              f"ratio {ratio:.2f} ({verdict})")
         print(f"  25 in a row: {len(passed)}/{len(runs)} seeds within {args.budget} trials; "
               f"median {med_trials} trials, {med_s if med_s is None else round(med_s, 2)} s "
               f"(thesis: {THESIS_TRIALS} trials)")
