@@ -274,9 +274,9 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
            if p_top >= ALPHA and p_rho >= ALPHA else ""))
     lines.append(
         f"- **The thesis's remedy** (learning keeper): {summary('learning-weak-side-phase')}. "
-        f"Of {len(remedy_runs)} keepers, {after['same side']} were still weak on the side the "
-        f"probe found, {after['other side']} had become weak on the other side and "
-        f"{after['balanced']} were balanced.")
+        f"Of {len(remedy_runs)} keepers after it: still weak on the side the probe found "
+        f"{after['same side']}, weak on the other side {after['other side']}, balanced "
+        f"{after['balanced']}.")
     lines.append(f"- **Mirror augmentation** (learning keeper): {summary('learning-mirror')}.")
     lines.append(f"- **A symmetric network** (learning keeper): {summary('learning-symmetric')}.")
     lines.append(f"- **The beyond keeper**: {summary('beyond')}.")
