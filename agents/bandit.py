@@ -29,7 +29,13 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from penaltyzoo.agent import AgentContext, BaseAgent, atomic_write_text
+from penaltyzoo.agent import (
+    AgentContext,
+    BaseAgent,
+    atomic_write_text,
+    corrupt_checkpoint,
+    read_json_checkpoint,
+)
 
 POLICIES = ("thompson", "ucb", "epsilon")
 FROZEN_POLICIES = ("greedy", "sample")
@@ -171,19 +177,14 @@ class BanditKicker(BaseAgent):
         atomic_write_text(Path(path), json.dumps(payload))
 
     def load(self, path: str | Path) -> None:
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"checkpoint {path} does not exist")
+        what = "bandit kicker checkpoint"
+        payload = read_json_checkpoint(path, CHECKPOINT_FORMAT, what)
         try:
-            payload = json.loads(path.read_text(encoding="utf-8"))
-            if payload.get("format") != CHECKPOINT_FORMAT:
-                raise ValueError(f"format tag {payload.get('format')!r}")
             tables = {str(k): np.asarray(v, dtype=float) for k, v in payload["tables"].items()}
             trials = int(payload["trials"])
             rng_state = payload["rng"]
-        except (ValueError, KeyError, TypeError) as err:
-            raise ValueError(f"checkpoint {path} is corrupt or not a bandit kicker checkpoint: "
-                             f"{err}") from None
+        except (ValueError, KeyError, TypeError, AttributeError) as err:
+            raise corrupt_checkpoint(path, what, err) from None
         if payload["n_arms"] != self.n_arms:
             raise ValueError(f"checkpoint {path} has {payload['n_arms']} shots; this kicker's "
                              f"env has {self.n_arms}")

@@ -244,15 +244,6 @@ def mlp_forward(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
     return F.linear(x, params[n - 2], params[n - 1])
 
 
-def numpy_weights(network: nn.Sequential) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(W, b) of every linear layer, W as (in, out) so that a layer is ``x @ W + b``."""
-    return [
-        (m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
-        for m in network
-        if isinstance(m, nn.Linear)
-    ]
-
-
 def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -> np.ndarray:
     """The network's output for one observation (or a batch), in numpy: no torch call."""
     for W, b in weights[:-1]:
@@ -398,9 +389,9 @@ class DQNKeeper(BaseAgent):
         # Cached: Module.parameters() walks the module tree, 10 us a call.
         self._online_params = list(q_network.parameters())
         self._target_params = list(target_network.parameters())
-        self._sync_weights()
+        self._forget_greedy_actions()
 
-    def _sync_weights(self) -> None:
+    def _forget_greedy_actions(self) -> None:
         """The weights changed: forget the greedy actions computed with the old ones."""
         # greedy actions of observations seen since the last update: the thesis's one-hot
         # observation takes 25 values and the weights change every 50 steps, so most greedy
@@ -531,7 +522,7 @@ class DQNKeeper(BaseAgent):
         ):
             for _ in range(cfg.updates_per_train):
                 self._update()
-            self._sync_weights()
+            self._forget_greedy_actions()
 
     def _update(self) -> None:
         """One gradient step on a sampled batch, then the soft target update."""

@@ -132,17 +132,33 @@ class BaseAgent:
         atomic_write_text(Path(path), json.dumps(payload))
 
     def load(self, path: str | Path) -> None:
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"checkpoint {path} does not exist")
+        what = f"{self.name} checkpoint"
+        payload = read_json_checkpoint(path, "penaltyzoo-agent-rng", what)
         try:
-            payload = json.loads(path.read_text(encoding="utf-8"))
-            if payload.get("format") != "penaltyzoo-agent-rng":
-                raise ValueError("wrong format tag")
             self.rng.bit_generator.state = payload["rng"]
         except (ValueError, KeyError, TypeError, AttributeError) as err:
-            raise ValueError(f"checkpoint {path} is corrupt or not a {self.name} "
-                             f"checkpoint: {err}") from None
+            raise corrupt_checkpoint(path, what, err) from None
+
+
+def corrupt_checkpoint(path: str | Path, what: str, reason: object) -> ValueError:
+    """The error for a checkpoint that cannot be used, naming the file and what it should be."""
+    return ValueError(f"checkpoint {path} is corrupt or not a {what}: {reason}")
+
+
+def read_json_checkpoint(path: str | Path, format_tag: str, what: str) -> dict[str, Any]:
+    """A JSON checkpoint's payload: ``FileNotFoundError`` if there is no file, the
+    :func:`corrupt_checkpoint` error if it is not JSON or carries another format tag."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist")
+    try:
+        payload = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as err:
+        raise corrupt_checkpoint(path, what, err) from None
+    if not isinstance(payload, dict) or payload.get("format") != format_tag:
+        tag = payload.get("format") if isinstance(payload, dict) else None
+        raise corrupt_checkpoint(path, what, f"format tag {tag!r}, expected {format_tag!r}")
+    return payload
 
 
 def atomic_write_text(path: Path, text: str) -> None:

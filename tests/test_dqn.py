@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import torch
 
-from agents.dqn import DQNConfig, DQNKeeper, numpy_forward, numpy_weights
+from agents.dqn import DQNConfig, DQNKeeper, numpy_forward
 from agents.replay import ReplayBuffer
 from penaltyzoo.agent import Agent, AgentContext
 
@@ -271,7 +271,8 @@ def test_numpy_forward_equals_torch_forward():
     for row, want in zip(x[:8], expected[:8], strict=True):
         np.testing.assert_allclose(keeper.q_values(row), want, rtol=1e-5, atol=1e-5)
     # The weights act() uses are the trained network's own (shared memory, not a copy).
-    fresh = numpy_weights(keeper.q_network)
+    fresh = [(m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
+             for m in keeper.q_network if isinstance(m, torch.nn.Linear)]
     assert all(np.array_equal(a[0], b[0]) for a, b in zip(fresh, keeper._weights, strict=True))
 
 
@@ -662,7 +663,7 @@ def test_symmetric_updates_use_the_same_q_as_acting():
     keeper = make_keeper(seed=3, context_kw={"n_actions": 3, **CORRIDOR_MIRROR}, symmetric=True,
                          warmup_steps=20, train_every=1, lr=0.01, gamma=0.5)
     run_steps(keeper, Corridor(seed=1), 100)
-    keeper._sync_weights()
+    keeper._forget_greedy_actions()
     next_obs = np.random.default_rng(1).random((8, OBS_DIM)).astype(np.float32)
     with torch.no_grad():
         keeper.target_network.load_state_dict(keeper.q_network.state_dict())

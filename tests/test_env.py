@@ -73,41 +73,42 @@ def test_wrapper_enforces_order():
 
 
 # --------------------------------------------------------------------------- playing helpers
-def play(e, kick, keeper_actions, seed=None, observe=True):
-    """One trial: kick, then keeper actions from the list (cycled); returns what the keeper saw
-    (observation, reward, info) at each of its turns, and the record."""
+def turns(e, kick, keeper_actions, seed=None, observe=True):
+    """One trial: kick, then keeper actions from the list (cycled); yields
+    (agent, observation, reward, terminated, truncated, info) at every turn, before its step."""
     e.reset(seed=seed)
-    seen, record, k = [], None, 0
+    k = 0
     for agent in e.agent_iter():
         obs, reward, terminated, truncated, info = e.last(observe)
+        yield agent, obs, reward, terminated, truncated, info
+        if terminated or truncated:
+            e.step(None)
+        elif agent == KICKER:
+            e.step(kick)
+        else:
+            e.step(keeper_actions[k % len(keeper_actions)])
+            k += 1
+
+
+def play(e, kick, keeper_actions, seed=None, observe=True):
+    """What the keeper saw (observation, reward, info, terminated, truncated) at each of its
+    turns, and the record."""
+    seen, record = [], None
+    for agent, obs, reward, terminated, truncated, info in turns(e, kick, keeper_actions, seed,
+                                                                 observe):
         if agent == KEEPER:
             seen.append((None if obs is None else obs.copy(), reward, dict(info),
                          terminated, truncated))
         if terminated or truncated:
             record = info["record"]
-            e.step(None)
-        elif agent == KICKER:
-            e.step(kick)
-        else:
-            e.step(keeper_actions[k % len(keeper_actions)])
-            k += 1
     return seen, record
 
 
 def kicker_reward(e, kick, keeper_actions, seed=None):
-    e.reset(seed=seed)
-    k = 0
-    for agent in e.agent_iter():
-        obs, reward, terminated, truncated, info = e.last()
-        if terminated or truncated:
-            if agent == KICKER:
-                return reward, info["record"]
-            e.step(None)
-        elif agent == KICKER:
-            e.step(kick)
-        else:
-            e.step(keeper_actions[k % len(keeper_actions)])
-            k += 1
+    """The kicker's reward at its end-of-trial turn, and the record."""
+    for agent, _, reward, terminated, truncated, info in turns(e, kick, keeper_actions, seed):
+        if agent == KICKER and (terminated or truncated):
+            return reward, info["record"]
     raise AssertionError("the kicker never saw the end")
 
 
