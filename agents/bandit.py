@@ -164,7 +164,8 @@ class BanditKicker(BaseAgent):
     def stats(self) -> dict[str, Any]:
         mean = self.means()
         best = int(np.argmax(mean)) if self.n_arms else -1
-        shot = self.context.kicker_actions[best] if self.context and best >= 0 else None
+        action = self.context.kicker_actions[best] if self.context and best >= 0 else None
+        shot = None if action is None else (action.angle, action.power)
         return {"trials": self.trials, "best_arm": best, "best_mean": float(mean.max())
                 if self.n_arms else math.nan, "best_shot": shot}
 

@@ -68,6 +68,7 @@ from agents import numpy_net
 from agents.numpy_net import FlatMLP
 from agents.replay import ReplayBuffer
 from penaltyzoo.agent import AgentContext, BaseAgent
+from penaltyzoo.observations import SignedPermutation
 
 # Subnormal floats: when ReLU units die (the thesis's lr 0.1 kills most of a 10-unit layer),
 # their gradients are exactly zero and Adam's moment estimates decay geometrically into the
@@ -252,23 +253,15 @@ def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -
     return x @ W + b
 
 
-def _reflection_matrix(mirror: Any, space: gym.spaces.Box, dim: int) -> np.ndarray:
+def _reflection_matrix(mirror: Any, dim: int) -> np.ndarray:
     """The reflection of flattened observations as a matrix ``M`` (``mirror(x) = x @ M``), so a
-    whole batch is reflected in one product.  ``ValueError`` unless ``mirror`` is linear and its
-    own inverse, as a left-right reflection of positions, velocities or bins is."""
-    shape = tuple(space.shape)
-
-    def flat_mirror(x: np.ndarray) -> np.ndarray:
-        return np.asarray(mirror(x.reshape(shape)), np.float64).reshape(-1)
-
-    matrix = np.stack([flat_mirror(e) for e in np.eye(dim)])
-    probes = np.random.default_rng(0).uniform(-1.0, 1.0, (8, dim))
-    linear = all(np.allclose(flat_mirror(x), x @ matrix, atol=1e-6) for x in probes)
-    if not (linear and np.allclose(matrix @ matrix, np.eye(dim), atol=1e-6)):
-        raise ValueError("symmetric=True needs a linear observation reflection that is its own "
-                         "inverse (a signed permutation of the features); this context's "
-                         "mirror_observation is not")
-    return matrix.astype(np.float32)
+    whole batch is reflected in one product: the context's explicit signed permutation."""
+    if not isinstance(mirror, SignedPermutation) or len(mirror.index) != dim:
+        raise ValueError("symmetric=True needs the observation's reflection as a "
+                         f"SignedPermutation of its {dim} flattened features (an observation "
+                         "encoder's mirror); this context's mirror_observation is "
+                         f"{mirror!r}")
+    return mirror.matrix()
 
 
 # --------------------------------------------------------------------------- the keeper
@@ -348,7 +341,7 @@ class DQNKeeper(BaseAgent):
         # The reflections the equivariant network averages over (None: a plain MLP).
         self._reflect = None
         if cfg.symmetric:
-            matrix = _reflection_matrix(mirror_obs, context.observation_space, self.obs_dim)
+            matrix = _reflection_matrix(mirror_obs, self.obs_dim)
             self._reflect = lambda x: x @ matrix
         self._reflect_action = (np.asarray(mirror_act, np.int64) if cfg.symmetric else None)
         self._reflect_action_t = (None if self._reflect_action is None

@@ -27,12 +27,12 @@ class StillKeeper(BaseAgent):
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
         actions = context.keeper_actions
-        stay = [i for i, (power, _) in enumerate(actions) if power == 0.0]
+        stay = [i for i, a in enumerate(actions) if a.power == 0.0]
         if stay:
             self.cycle_actions = [stay[0]]
         else:
-            gentlest = min(power for power, _ in actions)
-            self.cycle_actions = [i for i, (power, _) in enumerate(actions) if power == gentlest]
+            gentlest = min(a.power for a in actions)
+            self.cycle_actions = [i for i, a in enumerate(actions) if a.power == gentlest]
         self.turn = 0
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
@@ -62,7 +62,8 @@ class OracleKeeper(BaseAgent):
         self.decay = p.player_decay
         # the y-acceleration each action gives a keeper facing the kicker (noise-free)
         accels = []
-        for power, direction in context.keeper_actions:
+        for action in context.keeper_actions:
+            power, direction = action.power, action.angle
             mag = min(abs(power) * p.effort * p.dash_power_rate * p.dash_rate(direction),
                       p.player_accel_max) * np.sign(power)
             accels.append(mag * np.sin(np.radians(direction)))

@@ -48,7 +48,7 @@ class ScriptedKicker(BaseAgent):
         """The action for a shot in the env's kicker action set."""
         space = self.context.action_space
         if isinstance(space, gym.spaces.Discrete):
-            table = np.asarray(self.context.kicker_actions)
+            table = np.asarray([(a.angle, a.power) for a in self.context.kicker_actions])
             cost = np.abs(table[:, 0] - angle_deg) + 1e-3 * np.abs(table[:, 1] - power)
             return int(np.argmin(cost))
         angle = float(np.clip(angle_deg, space.low[0], space.high[0]))

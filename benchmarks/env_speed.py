@@ -86,8 +86,8 @@ def bench_simulator(steps: int, preset, shots: list[tuple[float, float]]) -> flo
     sim.set_shot(*shots[0])
     trial = 0
     t0 = time.perf_counter()
-    for power, direction in actions:
-        if sim.step(power, direction):
+    for action in actions:
+        if sim.step(action.power, action.angle):
             trial += 1
             sim.reset(rng)
             sim.set_shot(*shots[trial % len(shots)])

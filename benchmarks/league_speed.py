@@ -51,8 +51,8 @@ def eval_workload(backend, matches: int, trials: int) -> float:
     shots = raw_env(**env).kicker_action_table
     tasks = []
     for i in range(matches):
-        angle, power = shots[i % len(shots)]
-        kicker = AgentPayload(f"shot{i}", "fixed", {"angle": angle, "power": power})
+        shot = shots[i % len(shots)]
+        kicker = AgentPayload(f"shot{i}", "fixed", {"angle": shot.angle, "power": shot.power})
         tasks.append(Task(f"eval/{i}", env, "keeper", AgentPayload("oracle", "oracle"), False,
                           (MatchPlan(i, kicker, 1000 + i, trials),)))
     start = time.perf_counter()

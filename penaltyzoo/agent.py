@@ -34,6 +34,9 @@ from typing import Any, Protocol, runtime_checkable
 import gymnasium as gym
 import numpy as np
 
+from .actions import Action, mirror_permutation
+from .observations import SignedPermutation
+
 ROLES = ("keeper", "kicker")
 _GROUPS = {"keeper": "penaltyzoo.keepers", "kicker": "penaltyzoo.kickers"}
 REQUIRED_METHODS = ("act", "learn", "end_trial", "setup", "train", "save", "load")
@@ -49,14 +52,13 @@ class AgentContext:
     preset: Any                      # physics.Preset: the numbers of the simulator
     env_config: Mapping[str, Any] = field(default_factory=dict)  # the env's keyword arguments
     seed: int = 0
-    # For keepers with a discrete action set: (power, direction_deg) of each action.
-    keeper_actions: tuple[tuple[float, float], ...] = ()
-    # For kickers with a discrete action set: (angle_deg, power) of each action.
-    kicker_actions: tuple[tuple[float, float], ...] = ()
+    # The action table of each role (discrete sets; empty for a continuous one).
+    keeper_actions: tuple[Action, ...] = ()
+    kicker_actions: tuple[Action, ...] = ()
     # The pitch is left-right symmetric.  mirror_observation(obs) is the observation of the
-    # reflected state; mirror_action[a] the reflected action (discrete sets only).  None where the
-    # observation or action set has no reflection.
-    mirror_observation: Callable[[np.ndarray], np.ndarray] | None = None
+    # reflected state, as an explicit signed permutation of the features; mirror_action[a] the
+    # reflected action (discrete sets only).  None where there is no reflection.
+    mirror_observation: SignedPermutation | None = None
     mirror_action: tuple[int, ...] | None = None
 
 
@@ -251,16 +253,14 @@ def agent_context(env: Any, role: str, seed: int = 0) -> AgentContext:
     """What an agent of ``role`` is told about a penalty ``raw_env`` (its spaces, physics and
     the left-right reflections of its observations and actions)."""
     _check_role(role)
-    from .actions import mirror_permutation
-
     raw = env.unwrapped
     agent_id = raw.KEEPER_ID if role == "keeper" else raw.KICKER_ID
     if role == "keeper":
-        mirror_obs = raw.keeper_obs.mirror if raw.keeper_obs.has_mirror else None
+        mirror_obs = raw.keeper_obs.mirror
         mirror_act = raw.keeper_mirror_action
     else:
-        mirror_obs = None
-        mirror_act = (mirror_permutation(raw.kicker_action_table, angle_index=0)
+        mirror_obs = raw.kicker_obs.mirror
+        mirror_act = (mirror_permutation(raw.kicker_action_table)
                       if raw.kicker_action_table else None)
     return AgentContext(
         role=role,

@@ -27,7 +27,13 @@ from gymnasium.utils import seeding
 from pettingzoo import AECEnv
 from pettingzoo.utils import wrappers
 
-from .actions import KICKER_ACTION_SETS, aim_points, keeper_action_set, mirror_permutation
+from .actions import (
+    KICKER_ACTION_SETS,
+    Action,
+    aim_points,
+    keeper_action_set,
+    mirror_permutation,
+)
 from .observations import KickerObservation, make_keeper_observation
 from .physics import Simulator
 from .presets import Preset, make_preset
@@ -143,7 +149,7 @@ class raw_env(AECEnv):
 
         self.kicker_mode = kicker_actions
         if kicker_actions == "box":
-            self.kicker_action_table: tuple[tuple[float, float], ...] = ()
+            self.kicker_action_table: tuple[Action, ...] = ()
             kicker_space: spaces.Space = spaces.Box(
                 np.array([-max_shot_angle, 0.0], np.float32),
                 np.array([max_shot_angle, p.max_power], np.float32), dtype=np.float32)
@@ -224,8 +230,8 @@ class raw_env(AECEnv):
             self._kick(action)
             self.agent_selection = KEEPER
             return
-        power, direction = self.keeper_action_table[self._keeper_index(action)]
-        ended = self.sim.step(power, direction)
+        dash = self.keeper_action_table[self._keeper_index(action)]
+        ended = self.sim.step(dash.power, dash.angle)
         self._keeper_steps += 1
         self._state = self.sim.state()
         truncated = not ended and self.sim.cycle >= self.max_cycles
@@ -276,7 +282,8 @@ class raw_env(AECEnv):
         if self.kicker_mode == "aim":
             index = _discrete_index(action, len(self.kicker_action_table), "kicker action",
                                     "kicker_actions 'aim'")
-            angle, power = self.kicker_action_table[index]
+            shot = self.kicker_action_table[index]
+            angle, power = shot.angle, shot.power
         else:
             space = self.action_spaces[KICKER]
             try:

@@ -201,9 +201,10 @@ class League:
         if self.cfg.league.probe_shots:
             from .scenarios import shot_label
 
-            for angle, power in env.kicker_action_table:
-                label = shot_label(angle, power)
-                entries.append(Entry(label, "kicker", "fixed", {"angle": angle, "power": power},
+            for shot in env.kicker_action_table:
+                label = shot_label(shot.angle, shot.power)
+                entries.append(Entry(label, "kicker", "fixed",
+                                     {"angle": shot.angle, "power": shot.power},
                                      None, "probe_shots", None, 0, False))
                 ratings.add(label, "kicker", frozen=True)
         env.close()

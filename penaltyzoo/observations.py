@@ -1,19 +1,75 @@
 """Named observation encoders: what the keeper and the kicker see of the simulator's state.
 
-Each encoder has a gymnasium ``space``, ``encode(state) -> ndarray`` on the simulator's state
-tuple ``(bx, by, bvx, bvy, kx, ky, kvx, kvy)`` and, where the pitch's left-right symmetry maps
-observations onto observations, ``mirror(obs)``.
+Every encoder keeps the :class:`ObservationEncoder` contract: a gymnasium ``space``,
+``encode(state)`` on the simulator's :class:`~penaltyzoo.state.SimState`, and ``mirror``: where
+the pitch's left-right symmetry maps observations onto observations, the reflection as an
+explicit :class:`SignedPermutation` of the features, else None.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from gymnasium import spaces
 
 from .presets import Preset
+from .state import SimState
+
+
+@dataclass(frozen=True, eq=False)
+class SignedPermutation:
+    """A reflection of flat observations: ``mirror(x)[..., i] = sign[i] * x[..., index[i]]``.
+
+    A left-right reflection of positions, velocities or bins is one, and it is its own inverse;
+    the constructor checks both, so a learner can rely on them (e.g. build the matrix once).
+    """
+
+    index: np.ndarray
+    sign: np.ndarray
+
+    def __post_init__(self) -> None:
+        index = np.asarray(self.index, np.int64)
+        sign = np.asarray(self.sign, np.float32)
+        n = len(index)
+        if index.ndim != 1 or sign.shape != (n,) or sorted(index.tolist()) != list(range(n)):
+            raise ValueError(f"a signed permutation needs a permutation of range({n}) and {n} "
+                             f"signs, got index {self.index!r} and sign {self.sign!r}")
+        if not np.all(np.abs(sign) == 1.0):
+            raise ValueError(f"signs must be +1 or -1, got {self.sign!r}")
+        if not (np.array_equal(index[index], np.arange(n))
+                and np.all(sign[index] * sign == 1.0)):
+            raise ValueError("a reflection must be its own inverse")
+        object.__setattr__(self, "index", index)
+        object.__setattr__(self, "sign", sign)
+
+    @classmethod
+    def identity(cls, n: int) -> SignedPermutation:
+        return cls(np.arange(n), np.ones(n, np.float32))
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return obs[..., self.index] * self.sign
+
+    def matrix(self) -> np.ndarray:
+        """``M`` with ``mirror(x) = x @ M`` for a flat ``x``: a batch reflected in one product."""
+        n = len(self.index)
+        m = np.zeros((n, n), np.float32)
+        m[self.index, np.arange(n)] = self.sign
+        return m
+
+
+@runtime_checkable
+class ObservationEncoder(Protocol):
+    """What an observation encoder provides (see the module docstring)."""
+
+    name: str
+    space: spaces.Box
+    mirror: SignedPermutation | None
+
+    def encode(self, state: SimState) -> np.ndarray: ...
 
 
 def _edges(bins: int | Sequence[float], value_range: Sequence[float] | None, name: str
@@ -66,33 +122,24 @@ class ThesisObservation:
         self._a_inner = self.angle_edges[1:-1].tolist()
         self._d_inner = self.distance_edges[1:-1].tolist()
         self.space = spaces.Box(0.0, 1.0, (self.n_angle * self.n_distance,), np.float32)
+        # symmetric angle bins: the reflection reverses the angle bins, keeps the distance bins
         symmetric = np.allclose(self.angle_edges, -self.angle_edges[::-1])
-        self._mirror_index = (
-            np.arange(self.space.shape[0]).reshape(self.n_angle, self.n_distance)[::-1].ravel()
-            if symmetric else None
-        )
+        n = self.space.shape[0]
+        self.mirror = SignedPermutation(
+            np.arange(n).reshape(self.n_angle, self.n_distance)[::-1].ravel(),
+            np.ones(n, np.float32)) if symmetric else None
 
-    def bins(self, state: Sequence[float]) -> tuple[int, int]:
-        bx, by, _, _, kx, ky = state[:6]
-        dx, dy = bx - kx, by - ky
+    def bins(self, state: SimState) -> tuple[int, int]:
+        dx, dy = state.ball_x - state.keeper_x, state.ball_y - state.keeper_y
         angle = math.degrees(math.atan2(dy, dx))
         dist = math.hypot(dx, dy)
         return _bisect(self._a_inner, angle), _bisect(self._d_inner, dist)
 
-    def encode(self, state: Sequence[float]) -> np.ndarray:
+    def encode(self, state: SimState) -> np.ndarray:
         a, d = self.bins(state)
         obs = np.zeros(self.space.shape, np.float32)
         obs[a * self.n_distance + d] = 1.0
         return obs
-
-    @property
-    def has_mirror(self) -> bool:
-        return self._mirror_index is not None
-
-    def mirror(self, obs: np.ndarray) -> np.ndarray:
-        if self._mirror_index is None:
-            raise ValueError("the angle bins are not symmetric about 0, so there is no mirror")
-        return obs[..., self._mirror_index]
 
 
 def _bisect(inner_edges: list[float], value: float) -> int:
@@ -111,7 +158,7 @@ class KinematicObservation:
 
     name = "kinematic"
     # the features whose sign flips under the left-right reflection y -> -y
-    _FLIP = np.array([1, -1, 1, -1, 1, -1, 1, -1, 1], np.float32)
+    mirror = SignedPermutation(np.arange(9), np.array([1, -1, 1, -1, 1, -1, 1, -1, 1]))
 
     def __init__(self, preset: Preset) -> None:
         d, hg = preset.penalty_distance, preset.half_goal
@@ -119,9 +166,8 @@ class KinematicObservation:
                                d, hg, preset.player_speed_max, preset.player_speed_max],
                               np.float64)
         self.space = spaces.Box(-1.0, 1.0, (9,), np.float32)
-        self.has_mirror = True
 
-    def encode(self, state: Sequence[float]) -> np.ndarray:
+    def encode(self, state: SimState) -> np.ndarray:
         bx, by, bvx, bvy, kx, ky, kvx, kvy = state
         raw = np.array([bx - kx, by - ky, bvx, bvy, kx, ky, kvx, kvy]) / self.scale
         obs = np.empty(9, np.float32)
@@ -129,22 +175,20 @@ class KinematicObservation:
         obs[8] = 1.0 if (bvx != 0.0 or bvy != 0.0) else -1.0
         return obs
 
-    def mirror(self, obs: np.ndarray) -> np.ndarray:
-        return obs * self._FLIP
-
 
 class KickerObservation:
     """What the kicker sees before it shoots: the keeper's position and the run-up it will get."""
 
     name = "kicker"
+    mirror = SignedPermutation(np.arange(3), np.array([1, -1, 1]))
 
     def __init__(self, preset: Preset, run_up_cycles: int) -> None:
         self.preset = preset
         self.run_up = min(run_up_cycles / 10.0, 1.0)
         self.space = spaces.Box(-1.0, 1.0, (3,), np.float32)
 
-    def encode(self, state: Sequence[float]) -> np.ndarray:
-        kx, ky = state[4], state[5]
+    def encode(self, state: SimState) -> np.ndarray:
+        kx, ky = state.keeper_x, state.keeper_y
         p = self.preset
         return np.clip(np.array([kx / p.penalty_distance, ky / p.half_goal, self.run_up],
                                 np.float32), -1.0, 1.0)
@@ -153,7 +197,7 @@ class KickerObservation:
 KEEPER_OBSERVATIONS = {"thesis": ThesisObservation, "kinematic": KinematicObservation}
 
 
-def make_keeper_observation(name: str, preset: Preset, **options):
+def make_keeper_observation(name: str, preset: Preset, **options) -> ObservationEncoder:
     if name not in KEEPER_OBSERVATIONS:
         raise ValueError(
             f"unknown keeper_observation {name!r}; valid: {', '.join(KEEPER_OBSERVATIONS)}")

@@ -26,6 +26,7 @@ import pymunk
 
 from .presets import Preset
 from .sides import side_of
+from .state import SimState
 
 OUTCOMES = ("goal", "save", "parried", "post", "wide", "stopped", "timeout")
 
@@ -200,10 +201,10 @@ class Simulator:
     def done(self) -> bool:
         return self.outcome is not None
 
-    def state(self) -> tuple[float, ...]:
-        """(ball x, y, vx, vy, keeper x, y, vx, vy): positions in m, velocities in m/cycle."""
+    def state(self) -> SimState:
+        """Ball and keeper now: positions in m, velocities in m/cycle."""
         bv, kv = self.ball_vel, self.keeper_vel
-        return (self.bx, self.by, bv[0], bv[1], self.kx, self.ky, kv[0], kv[1])
+        return SimState(self.bx, self.by, bv[0], bv[1], self.kx, self.ky, kv[0], kv[1])
 
     # ------------------------------------------------------------------ actions
     def set_shot(self, angle_deg: float, power: float, at_cycle: int | None = None) -> None:

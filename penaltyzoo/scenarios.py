@@ -139,8 +139,8 @@ def check_scenario(name: str = "contested", trials: int = 200, seed: int = 0,
     keepers = [AgentPayload("oracle", "oracle", {}, None)] + [
         AgentPayload(f"guess[{g:+g}]", "penaltyzoo.scenarios:GuessingKeeper", {"guess_y": g},
                      None) for g in guesses]
-    kickers = [AgentPayload(shot_label(a, p), "fixed", {"angle": a, "power": p}, None)
-               for a, p in shots]
+    kickers = [AgentPayload(shot_label(s.angle, s.power), "fixed",
+                            {"angle": s.angle, "power": s.power}, None) for s in shots]
     kickers.append(AgentPayload("spread[-30,30]", "spread", {"angle_range": [-30, 30]}, None))
     for payload in keepers:                 # fail here, not in a worker, on a bad spec
         build_agent(payload.spec, "keeper", env, 0, **payload.args)

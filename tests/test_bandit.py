@@ -38,7 +38,8 @@ def test_bandit_learns_to_shoot_at_the_weak_side(policy, guess_y, weak_sign):
     goal_rate = np.mean([r["outcome"] == "goal" for r in late])
     assert goal_rate > 0.75, f"{policy}: scored {goal_rate:.2f} in the last 250 shots"
     # its best shot is a hard one at the weak side (angle > 0 is toward the keeper's left)
-    angle, power = env.kicker_action_table[kicker.stats()["best_arm"]]
+    best = env.kicker_action_table[kicker.stats()["best_arm"]]
+    angle, power = best.angle, best.power
     assert np.sign(angle) == weak_sign and power == 100.0
     # and the early shots, before it knew, were no better than the late ones
     early = np.mean([r["outcome"] == "goal" for r in records[:50]])
@@ -70,7 +71,7 @@ def test_the_kicker_view_serves_the_bandit_unchanged():
         goals.append(info["record"]["outcome"] == "goal")
         obs, info = env.reset(seed=t + 1)
     assert np.mean(goals[-150:]) > 0.75
-    angle, _ = env.unwrapped.game.kicker_action_table[kicker.stats()["best_arm"]]
+    angle = env.unwrapped.game.kicker_action_table[kicker.stats()["best_arm"]].angle
     assert angle < 0
 
 

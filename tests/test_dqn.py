@@ -20,6 +20,7 @@ import torch
 from agents.dqn import DQNConfig, DQNKeeper, numpy_forward
 from agents.replay import ReplayBuffer
 from penaltyzoo.agent import Agent, AgentContext
+from penaltyzoo.observations import SignedPermutation
 
 OBS_DIM = 25
 N_ACTIONS = 6
@@ -112,11 +113,8 @@ class Corridor:
         return self.current, reward, terminated, truncated
 
 
-def corridor_mirror(obs: np.ndarray) -> np.ndarray:
-    """Reflection of the 7-cell corridor: cell i <-> cell 6 - i."""
-    out = np.array(obs, np.float32)
-    out[:7] = out[:7][::-1]
-    return out
+# Reflection of the 7-cell corridor: cell i <-> cell 6 - i, the other features kept.
+corridor_mirror = SignedPermutation([*range(6, -1, -1), *range(7, OBS_DIM)], np.ones(OBS_DIM))
 
 
 CORRIDOR_MIRROR = {"mirror_observation": corridor_mirror, "mirror_action": (1, 0, 2)}
@@ -610,7 +608,8 @@ def test_setup_needs_a_discrete_action_set():
 def test_matrix_observations_are_flattened():
     context = dataclasses.replace(
         make_context(), observation_space=gym.spaces.Box(0.0, 1.0, (5, 5), np.float32),
-        mirror_observation=lambda o: o[:, ::-1], mirror_action=(1, 0, 3, 2, 5, 4),
+        mirror_observation=SignedPermutation([4, 3, 2, 1, 0], np.ones(5)),
+        mirror_action=(1, 0, 3, 2, 5, 4),
     )
     keeper = DQNKeeper(warmup_steps=5, train_every=2, n_step=2, mirror=True)
     keeper.setup(context)
@@ -697,10 +696,11 @@ def test_symmetric_keeper_in_the_penalty_env_is_equivariant():
         assert _equivariance_gap(keeper, observations, context.mirror_observation, perm) < 1e-5
 
 
-def test_symmetric_refuses_a_reflection_that_is_not_linear():
-    context_kw = {"n_actions": 3, "mirror_observation": lambda o: np.abs(o)[::-1],
-                  "mirror_action": (1, 0, 2)}
-    with pytest.raises(ValueError, match="linear observation reflection"):
+@pytest.mark.parametrize("mirror", [lambda o: np.abs(o)[::-1],
+                                    SignedPermutation([1, 0, 2], np.ones(3))])
+def test_symmetric_needs_the_reflection_as_a_signed_permutation_of_the_features(mirror):
+    context_kw = {"n_actions": 3, "mirror_observation": mirror, "mirror_action": (1, 0, 2)}
+    with pytest.raises(ValueError, match="SignedPermutation of its 25 flattened features"):
         make_keeper(context_kw=context_kw, symmetric=True)
 
 

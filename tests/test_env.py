@@ -15,8 +15,9 @@ from pettingzoo.test import api_test, render_test, seed_test
 
 import penaltyzoo
 from penaltyzoo.actions import KEEPER_ACTION_SETS, mirror_permutation
-from penaltyzoo.observations import KinematicObservation, ThesisObservation
+from penaltyzoo.observations import KinematicObservation, SignedPermutation, ThesisObservation
 from penaltyzoo.presets import make_preset
+from penaltyzoo.state import SimState
 
 KICKER, KEEPER = penaltyzoo.KICKER, penaltyzoo.KEEPER
 SPOT = 11.0
@@ -293,8 +294,8 @@ def state_at(angle_deg, distance, keeper=(0.0, 0.0), ball_vel=(0.0, 0.0), keeper
     keeper."""
     kx, ky = keeper
     th = math.radians(angle_deg)
-    return (kx + distance * math.cos(th), ky + distance * math.sin(th), *ball_vel, kx, ky,
-            *keeper_vel)
+    return SimState(kx + distance * math.cos(th), ky + distance * math.sin(th), *ball_vel, kx,
+                    ky, *keeper_vel)
 
 
 def test_thesis_observation_is_one_hot_with_25_entries():
@@ -352,8 +353,7 @@ def test_thesis_bins_non_uniform_edges():
 
 
 def reflect(state):
-    bx, by, bvx, bvy, kx, ky, kvx, kvy = state
-    return (bx, -by, bvx, -bvy, kx, -ky, kvx, -kvy)
+    return SimState(*state).mirrored()
 
 
 HAND_STATES = [
@@ -375,17 +375,17 @@ def test_observation_of_reflected_state_is_the_mirrored_observation(encoder):
         "thesis_uneven": lambda: ThesisObservation(
             p, angle_bins=[-120, -40, -10, 10, 40, 120], distance_bins=[0, 1, 3, 6, 30]),
     }[encoder]()
-    assert obs.has_mirror
+    assert isinstance(obs.mirror, SignedPermutation)
     rng = np.random.default_rng(5)
     states = HAND_STATES + [tuple(rng.uniform(-3, 3, 8) + [8, 0, 0, 0, 0, 0, 0, 0])
                             for _ in range(50)]
-    for s in states:
+    for s in map(SimState._make, states):
         direct = obs.encode(reflect(s))
         assert np.array_equal(direct, obs.mirror(obs.encode(s))), s
         # and the mirror is its own inverse
         assert np.array_equal(obs.mirror(obs.mirror(obs.encode(s))), obs.encode(s))
     # the mirror is not the identity: a ball 65 degrees to the keeper's right
-    s = HAND_STATES[2]
+    s = SimState(*HAND_STATES[2])
     assert not np.array_equal(obs.encode(s), obs.encode(reflect(s)))
 
 
@@ -401,9 +401,26 @@ def test_kinematic_observation_values_by_hand():
 
 def test_asymmetric_bins_have_no_mirror():
     obs = ThesisObservation(make_preset("hfo"), angle_bins=[-90, -10, 30, 90])
-    assert not obs.has_mirror
-    with pytest.raises(ValueError, match="symmetric"):
-        obs.mirror(np.zeros(obs.space.shape, np.float32))
+    assert obs.mirror is None
+
+
+@pytest.mark.parametrize("index, sign, message", [
+    ([0, 0, 2], [1, 1, 1], "permutation"),
+    ([1, 2, 0], [1, 1, 1], "its own inverse"),
+    ([1, 0, 2], [1, -1, 1], "its own inverse"),
+    ([0, 1, 2], [1, 0.5, 1], "signs"),
+    ([0, 1], [1, 1, 1], "permutation"),
+])
+def test_a_signed_permutation_must_be_a_reflection(index, sign, message):
+    with pytest.raises(ValueError, match=message):
+        SignedPermutation(index, sign)
+
+
+def test_a_signed_permutation_and_its_matrix_agree():
+    m = SignedPermutation([2, 1, 0, 3], [1, -1, 1, -1])
+    x = np.random.default_rng(0).normal(size=(5, 4)).astype(np.float32)
+    assert np.array_equal(m(x), x @ m.matrix())
+    assert np.array_equal(m(m(x)), x)
 
 
 def test_thesis6_mirror_maps_left_dashes_to_right():
@@ -411,11 +428,10 @@ def test_thesis6_mirror_maps_left_dashes_to_right():
     perm = mirror_permutation(actions)
     assert perm is not None and sorted(perm) == list(range(6))
     for i, j in enumerate(perm):
-        power, direction = actions[i]
-        assert actions[j] == (power, -direction)
+        assert actions[j] == actions[i]._replace(angle=-actions[i].angle)
         assert perm[j] == i
-    lefts = [i for i, (_, d) in enumerate(actions) if d > 0]
-    rights = [i for i, (_, d) in enumerate(actions) if d < 0]
+    lefts = [i for i, a in enumerate(actions) if a.angle > 0]
+    rights = [i for i, a in enumerate(actions) if a.angle < 0]
     assert len(lefts) == 3 and {perm[i] for i in lefts} == set(rights)
     assert penaltyzoo.raw_env().keeper_mirror_action == perm
     stay = mirror_permutation(KEEPER_ACTION_SETS["thesis6_stay"])
