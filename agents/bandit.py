@@ -29,7 +29,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from penaltyzoo.agent import (
+from penaltyzoo.play.agent import (
     AgentContext,
     BaseAgent,
     atomic_write_text,

@@ -67,8 +67,8 @@ from torch import nn
 from agents import numpy_net
 from agents.numpy_net import FlatMLP
 from agents.replay import ReplayBuffer
-from penaltyzoo.agent import AgentContext, BaseAgent
-from penaltyzoo.observations import SignedPermutation
+from penaltyzoo.envs.observations import SignedPermutation
+from penaltyzoo.play.agent import AgentContext, BaseAgent
 
 # Subnormal floats: when ReLU units die (the thesis's lr 0.1 kills most of a 10-unit layer),
 # their gradients are exactly zero and Adam's moment estimates decay geometrically into the

@@ -1,4 +1,5 @@
-"""Scripted keepers: the ``oracle`` (the physical limit), ``still`` and ``random``."""
+"""Scripted keepers: the ``oracle`` (the physical limit), ``still``, ``random`` and ``guess`` (an
+oracle that commits to a side during the run-up)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from penaltyzoo.agent import AgentContext, BaseAgent
+from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 
 
 class RandomKeeper(BaseAgent):
@@ -85,3 +86,38 @@ class OracleKeeper(BaseAgent):
         v = np.clip(kvy + self.accel_y, -self.speed_max, self.speed_max)
         rest = ky + v + v * self.decay / (1.0 - self.decay)
         return int(np.argmin(np.abs(rest - target)))
+
+
+class GuessingKeeper(BaseAgent):
+    """A keeper that commits to ``guess_y`` (m, + = its left) during the run-up, then reacts.
+
+    Until the ball moves, its base keeper (``base``, a spec; it must steer by
+    ``info["state"]``, as the oracle does) is shown the ball already travelling toward
+    ``(keeper_x, guess_y)``, so the base's own choice of dash carries it there; once the ball is
+    struck the base sees the truth.  ``guess_y = 0`` is the base keeper itself.
+    """
+
+    role = "keeper"
+
+    def __init__(self, guess_y: float = 0.0, base: str = "oracle",
+                 base_args: Mapping[str, Any] | None = None) -> None:
+        super().__init__()
+        self.guess_y = float(guess_y)
+        self.base = make_agent(base, "keeper", **dict(base_args or {}))
+        self.name = f"guess[{self.guess_y:+g}]" if self.guess_y else self.base.name
+
+    def setup(self, context: AgentContext) -> None:
+        super().setup(context)
+        self.base.setup(context)
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
+        state = info["state"]
+        bx, by, bvx, bvy, kx = state[:5]
+        if self.guess_y and bvx == 0.0 and bvy == 0.0 and bx > kx:
+            # a phantom ball one metre a cycle toward the guessed point on the keeper's line
+            phantom = (bx, by, -1.0, -(self.guess_y - by) / (kx - bx), *state[4:])
+            info = {**info, "state": phantom}
+        return self.base.act(observation, info)
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        self.base.end_trial(record)

@@ -3,7 +3,7 @@
 A kicker chooses one shot per trial.  In the env's ``box`` action set the shot is
 ``[angle_deg, power]``; in the ``aim`` set a scripted kicker takes the discrete shot nearest to
 the one it means (see :meth:`ScriptedKicker.shot`).  Angles are positive toward the keeper's
-left (``penaltyzoo.sides``).
+left (``penaltyzoo.core.sides``).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from penaltyzoo.agent import AgentContext, BaseAgent, make_agent
+from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 
 
 def _pair(value: Sequence[float], name: str) -> tuple[float, float]:

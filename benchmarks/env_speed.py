@@ -41,9 +41,9 @@ from pettingzoo import AECEnv
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 import penaltyzoo
-from penaltyzoo.env import _OrderEnforcingWrapper
-from penaltyzoo.physics import Simulator
-from penaltyzoo.presets import make_preset
+from penaltyzoo.envs.aec import _OrderEnforcingWrapper
+from penaltyzoo.sim.physics import Simulator
+from penaltyzoo.sim.presets import make_preset
 
 TARGET_RATIO = 8.0
 

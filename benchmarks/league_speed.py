@@ -30,8 +30,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _warm(backend) -> None:
-    from penaltyzoo.league_tasks import AgentPayload, MatchPlan, Task, run_task
-    from penaltyzoo.scenarios import scenario_env
+    from penaltyzoo.envs.scenarios import scenario_env
+    from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
 
     env = scenario_env("contested")
     oracle = AgentPayload("oracle", "oracle")
@@ -43,9 +43,9 @@ def _warm(backend) -> None:
 
 def eval_workload(backend, matches: int, trials: int) -> float:
     """Matches per second of ``matches`` frozen matches (oracle vs each pure shot in turn)."""
-    from penaltyzoo.env import raw_env
-    from penaltyzoo.league_tasks import AgentPayload, MatchPlan, Task, run_task
-    from penaltyzoo.scenarios import scenario_env
+    from penaltyzoo.envs.aec import raw_env
+    from penaltyzoo.envs.scenarios import scenario_env
+    from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
 
     env = scenario_env("contested")
     shots = raw_env(**env).kicker_action_table
@@ -62,9 +62,9 @@ def eval_workload(backend, matches: int, trials: int) -> float:
 
 def league_workload(backend, config: Path, generations: int, out: Path) -> tuple[float, int]:
     """Matches per second of a league's generations; returns (rate, matches)."""
-    from penaltyzoo.league import League
-    from penaltyzoo.league_config import load_league_config
-    from penaltyzoo.records import read_records
+    from penaltyzoo.league.config import load_league_config
+    from penaltyzoo.league.coordinator import League
+    from penaltyzoo.play.records import read_records
 
     cfg = load_league_config(config, {"league": {"generations": generations}})
     start = time.perf_counter()
@@ -83,8 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-trials", type=int, default=200)
     args = parser.parse_args(argv)
 
-    from penaltyzoo.backends import LocalBackend
-    from penaltyzoo.records import read_records
+    from penaltyzoo.league.backends import LocalBackend
+    from penaltyzoo.play.records import read_records
 
     results: dict[str, dict[str, float]] = {"evaluation": {}, "league": {}}
     with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:

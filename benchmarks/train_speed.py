@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from penaltyzoo.agent import build_agent
-from penaltyzoo.config import load_config
-from penaltyzoo.env import KEEPER, raw_env
-from penaltyzoo.runner import Match, trial_seed
+from penaltyzoo.envs.aec import KEEPER, raw_env
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.play.match import Match, trial_seed
+from penaltyzoo.train.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS_TRIALS = 813

@@ -2,7 +2,7 @@
 
 A keeper is described by its save probability on target per side, a kicker by how it spreads
 its shots over the sides and how often it misses; the records follow the schema of
-:mod:`penaltyzoo.records` so every analysis function takes them as it takes real ones.
+:mod:`penaltyzoo.play.records` so every analysis function takes them as it takes real ones.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.records import ALL_FIELDS, SCHEMA_VERSION
-from penaltyzoo.sides import CENTRE, LEFT, RIGHT, SIDES, side_of
+from penaltyzoo.core.sides import CENTRE, LEFT, RIGHT, SIDES, side_of
+from penaltyzoo.play.records import ALL_FIELDS, SCHEMA_VERSION
 
 GOAL_WIDTH = 14.02
 CENTRE_HALF_WIDTH = 1.0

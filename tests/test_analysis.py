@@ -8,9 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from penaltyzoo import analysis
-from penaltyzoo.sides import side_of
-from penaltyzoo.stats import (
+from penaltyzoo.analysis import tables as analysis
+from penaltyzoo.analysis.stats import (
     holm,
     mean_ci,
     median_iqr,
@@ -19,6 +18,7 @@ from penaltyzoo.stats import (
     two_sided_fisher,
     wilson_interval,
 )
+from penaltyzoo.core.sides import side_of
 
 try:  # tests/ may or may not become a package
     from tests.synthetic import empty_records, make_records

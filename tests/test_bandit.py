@@ -7,12 +7,12 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from penaltyzoo.agent import agent_context, build_agent
-from penaltyzoo.env import raw_env
-from penaltyzoo.runner import Match
-from penaltyzoo.scenarios import scenario_env
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.scenarios import scenario_env
+from penaltyzoo.play.agent import agent_context, build_agent
+from penaltyzoo.play.match import Match
 
-GUESSER = "penaltyzoo.scenarios:GuessingKeeper"
+GUESSER = "guess"
 
 
 def _contested():

@@ -19,8 +19,8 @@ import torch
 
 from agents.dqn import DQNConfig, DQNKeeper, numpy_forward
 from agents.replay import ReplayBuffer
-from penaltyzoo.agent import Agent, AgentContext
-from penaltyzoo.observations import SignedPermutation
+from penaltyzoo.envs.observations import SignedPermutation
+from penaltyzoo.play.agent import Agent, AgentContext
 
 OBS_DIM = 25
 N_ACTIONS = 6
@@ -683,7 +683,7 @@ def test_symmetric_needs_the_contexts_reflections_and_checkpoints_must_match(tmp
 
 def test_symmetric_keeper_in_the_penalty_env_is_equivariant():
     import penaltyzoo
-    from penaltyzoo.agent import agent_context
+    from penaltyzoo.play.agent import agent_context
 
     for observation in ("kinematic", "thesis"):
         env = penaltyzoo.raw_env(keeper_observation=observation)
@@ -791,7 +791,7 @@ def test_backend_must_be_known():
 
 def test_symmetric_keeper_draws_between_tied_mirror_actions_in_a_self_symmetric_state():
     import penaltyzoo
-    from penaltyzoo.agent import agent_context
+    from penaltyzoo.play.agent import agent_context
 
     env = penaltyzoo.raw_env(keeper_observation="thesis")
     context = agent_context(env, "keeper", seed=0)

@@ -14,10 +14,10 @@ import pytest
 from pettingzoo.test import api_test, render_test, seed_test
 
 import penaltyzoo
-from penaltyzoo.actions import KEEPER_ACTION_SETS, mirror_permutation
-from penaltyzoo.observations import KinematicObservation, SignedPermutation, ThesisObservation
-from penaltyzoo.presets import make_preset
-from penaltyzoo.state import SimState
+from penaltyzoo.envs.actions import KEEPER_ACTION_SETS, mirror_permutation
+from penaltyzoo.envs.observations import KinematicObservation, SignedPermutation, ThesisObservation
+from penaltyzoo.sim.presets import make_preset
+from penaltyzoo.sim.state import SimState
 
 KICKER, KEEPER = penaltyzoo.KICKER, penaltyzoo.KEEPER
 SPOT = 11.0

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from penaltyzoo.gametheory import (
+from penaltyzoo.analysis.gametheory import (
     best_response_gain,
     bradley_terry,
     exploitability,

@@ -14,13 +14,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from penaltyzoo.backends import LocalBackend, SerialBackend, make_backend
-from penaltyzoo.league import League
-from penaltyzoo.league_config import load_league_config, parse_league_config
-from penaltyzoo.league_report import league_game, league_payoff, write_league_report
-from penaltyzoo.matchmaking import WinRates, choose_opponents, pfsp_weights
-from penaltyzoo.ratings import Ratings
-from penaltyzoo.records import JOURNAL, read_records, records_dir
+from penaltyzoo.league.backends import LocalBackend, SerialBackend, make_backend
+from penaltyzoo.league.config import load_league_config, parse_league_config
+from penaltyzoo.league.coordinator import League
+from penaltyzoo.league.matchmaking import WinRates, choose_opponents, pfsp_weights
+from penaltyzoo.league.ratings import Ratings
+from penaltyzoo.league.report import league_game, league_payoff, write_league_report
+from penaltyzoo.play.records import JOURNAL, read_records, records_dir
 
 TINY_DQN = {"hidden": [8], "lr": 0.001, "warmup_steps": 50, "buffer_size": 500,
             "train_every": 4, "batch_size": 16, "loss": "huber",
@@ -239,8 +239,8 @@ def test_probe_shots_and_the_report(tmp_path):
 
 
 def test_the_command_runs_a_league_from_toml(tmp_path, capsys):
-    from penaltyzoo.cli import main
-    from penaltyzoo.config import dump_toml
+    from penaltyzoo.cli.main import main
+    from penaltyzoo.train.config import dump_toml
 
     path = tmp_path / "tiny.toml"
     path.write_text(dump_toml(tiny_league(league={"generations": 1})))
@@ -326,7 +326,7 @@ def test_snapshot_when_a_learner_beats_its_opponents():
     league = League(cfg, Path("/nonexistent"), progress=False)
     league._load_state({"entries": [], "learners": [], "ratings": Ratings().state_dict(),
                         "win_rates": {}, "payoff": {}, "pending": []})
-    from penaltyzoo.league import Learner
+    from penaltyzoo.league.coordinator import Learner
 
     league.learners = [Learner("dqn", "keeper", 3, "dqn@v3.ckpt", "dqn@v0.ckpt", 0),
                        Learner("bandit", "kicker", 3, "bandit@v3.ckpt", "bandit@v0.ckpt", 0)]

@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from penaltyzoo.physics import OUTCOMES, Simulator
-from penaltyzoo.presets import make_preset
-from penaltyzoo.sides import LEFT, RIGHT
+from penaltyzoo.core.sides import LEFT, RIGHT
+from penaltyzoo.sim.physics import OUTCOMES, Simulator
+from penaltyzoo.sim.presets import make_preset
 
 # --- the reference's numbers (hfo-physics.md)
 BALL_DECAY = 0.94

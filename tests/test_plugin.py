@@ -10,13 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from penaltyzoo.agent import registered_names
-from penaltyzoo.league import League
-from penaltyzoo.league_config import parse_league_config
-from penaltyzoo.records import read_records
+from penaltyzoo.league.config import parse_league_config
+from penaltyzoo.league.coordinator import League
+from penaltyzoo.play.agent import registered_names
+from penaltyzoo.play.records import read_records
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "plugins.md"
-GUESSER = "penaltyzoo.scenarios:GuessingKeeper"
+GUESSER = "guess"
 
 
 def example_source() -> str:

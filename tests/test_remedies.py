@@ -7,10 +7,10 @@ import textwrap
 
 import pytest
 
-from penaltyzoo.config import parse_config
-from penaltyzoo.records import read_records
-from penaltyzoo.report_cli import load_run, report_runs
-from penaltyzoo.training import TrainingRun
+from penaltyzoo.cli.report import load_run, report_runs
+from penaltyzoo.play.records import read_records
+from penaltyzoo.train.config import parse_config
+from penaltyzoo.train.run import TrainingRun
 
 LEFTY = textwrap.dedent('''
     from penaltyzoo import BaseAgent

@@ -10,9 +10,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from penaltyzoo import analysis
-from penaltyzoo.gametheory import payoff_matrix
-from penaltyzoo.report import (
+from penaltyzoo.analysis import tables as analysis
+from penaltyzoo.analysis.gametheory import payoff_matrix
+from penaltyzoo.analysis.report import (
     DEFAULT_GOAL_WIDTH,
     RunData,
     goal_width_of,

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from penaltyzoo.sb3_peer import SB3_VARIANTS, run_sb3  # noqa: E402
+from penaltyzoo.studies.sb3_peer import SB3_VARIANTS, run_sb3  # noqa: E402
 
 ENV_KWARGS = dict(preset="hfo_code", keeper_observation="kinematic", keeper_reward="shaped")
 

@@ -15,12 +15,12 @@ import numpy as np
 import pytest
 from scipy.stats import fisher_exact
 
-from penaltyzoo.agent import build_agent
-from penaltyzoo.config import load_config, parse_config
-from penaltyzoo.env import raw_env
-from penaltyzoo.records import RecordWriter, read_records, truncate_records
-from penaltyzoo.runner import Match
-from penaltyzoo.training import TrainingRun
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.play.match import Match
+from penaltyzoo.play.records import RecordWriter, read_records, truncate_records
+from penaltyzoo.train.config import load_config, parse_config
+from penaltyzoo.train.run import TrainingRun
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -141,14 +141,14 @@ def test_interrupted_run_resumes_to_the_same_records(tmp_path):
 def test_killed_run_resumes_with_no_duplicate_or_missing_trial(tmp_path):
     """SIGKILL mid-run (no chance to checkpoint), then `penaltyzoo train` again."""
     cfg_path = tmp_path / "small.toml"
-    from penaltyzoo.config import dump_toml
+    from penaltyzoo.train.config import dump_toml
 
     big = json.loads(json.dumps(SMALL))
     for p in big["phases"]:
         p["max_trials"] = 400
     cfg_path.write_text(dump_toml(big))
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "penaltyzoo.cli", "train", str(cfg_path), "--out", str(out),
+    cmd = [sys.executable, "-m", "penaltyzoo.cli.main", "train", str(cfg_path), "--out", str(out),
            "--no-progress"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
@@ -219,7 +219,7 @@ def plugin_dir(tmp_path, monkeypatch):
 
 
 def test_module_class_kicker_plays_through_eval_and_train(plugin_dir, capsys):
-    from penaltyzoo.cli import main
+    from penaltyzoo.cli.main import main
 
     assert main(["eval", "--keeper", "still", "--kicker", "my_kickers:LeftPostKicker",
                  "--trials", "20", "--no-progress"]) == 0
@@ -245,7 +245,7 @@ def test_unknown_and_broken_plugins_get_clear_errors(plugin_dir):
 
 
 def test_corrupt_checkpoint_is_refused_by_eval(tmp_path, capsys):
-    from penaltyzoo.cli import main
+    from penaltyzoo.cli.main import main
 
     bad = tmp_path / "keeper.ckpt"
     bad.write_bytes(b"not a checkpoint at all")

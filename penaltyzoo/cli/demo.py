@@ -1,0 +1,70 @@
+"""``penaltyzoo demo``: the main job on a small default.
+
+Trains a DQN keeper with intermediate rewards against the thesis's kicker (the settings of
+``configs/beyond-shaped.toml``: the thesis's own settings do not learn in this simulator, see
+results/thesis-reproduction.md), until 25 saves in a row or the budget, evaluates it greedily,
+writes the side report, renders a few penalties to a GIF and a PNG strip, and prints the outcome
+table.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from penaltyzoo.cli.common import print_summary
+from penaltyzoo.train.config import parse_config
+
+DEMO_CONFIG = {
+    "name": "demo",
+    "description": "beyond-shaped, small budget",
+    "env": {"preset": "hfo_code", "keeper_reward": "shaped", "keeper_observation": "kinematic"},
+    "keeper": {"spec": "dqn", "args": {
+        "hidden": [64, 64], "lr": 1e-3, "loss": "mse", "batch_size": 64, "train_every": 1,
+        "updates_per_train": 4, "tau": 0.01, "double": True, "n_step": 3, "mirror": True,
+        "reward_scale": 0.01, "warmup_steps": 300, "epsilon_schedule": "linear",
+        "epsilon_start": 1.0, "epsilon_end": 0.02, "epsilon_decay_trials": 60}},
+    "phases": [{"name": "full", "max_trials": 1500,
+                "kicker": {"spec": "spread", "args": {"angle_range": [-30, 30]}},
+                "promotion": {"rule": "streak", "k": 25}}],
+    "evaluation": {"trials": 300},
+    "run": {"checkpoint_every": 250},
+}
+
+
+def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = True,
+             command: str = "penaltyzoo demo") -> int:
+    from penaltyzoo.analysis.tables import outcome_table
+    from penaltyzoo.cli.report import report_runs
+    from penaltyzoo.envs.aec import raw_env
+    from penaltyzoo.play.agent import build_agent
+    from penaltyzoo.play.frames import play_frames, save_frames
+    from penaltyzoo.play.records import read_records
+    from penaltyzoo.train.run import TrainingRun
+
+    cfg = parse_config({**DEMO_CONFIG, "seed": seed})
+    summary = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
+                          command=command).run()
+    print_summary(summary)
+    if summary.get("status") == "interrupted":
+        return 130
+    records = read_records(out / "run")
+    print("\noutcomes of the greedy evaluation:")
+    print(outcome_table(records[records["phase"] == "eval"]).to_string(index=False))
+
+    env = raw_env(render_mode="rgb_array", **cfg.env)
+    keeper = build_agent("dqn", "keeper", env, seed, **cfg.keeper.args)
+    state = json.loads((out / "run" / "state.json").read_text(encoding="utf-8"))
+    keeper.load(out / "run" / "checkpoints" / state["keeper_ckpt"])
+    keeper.train(False)
+    kicker = build_agent("spread", "kicker", env, seed + 7, angle_range=[-30, 30])
+    frames, shots = play_frames(env, keeper, kicker, 4, seed + 100)
+    gif = save_frames(frames, out / "penalties.gif", fps=env.metadata["render_fps"])
+    png = save_frames(frames, out / "penalties.png")
+    print("\nrendered penalties:")
+    for r in shots:
+        print(f"  {r['outcome']:8s} shot {r['shot_angle_deg']:+5.1f} deg -> "
+              f"y {r['crossing_y']:+5.2f} m ({r['side']})")
+    paths = report_runs([out / "run"], out / "report", command)
+    print(f"\n{gif}\n{png}\n{paths['markdown']}")
+    return 0

@@ -1,0 +1,66 @@
+"""``penaltyzoo league CONFIG``: run (or resume) a league, print its summaries, write its report.
+
+    penaltyzoo league configs/league-small.toml
+    penaltyzoo league configs/league.toml --report results/        # results/league.md
+    penaltyzoo league configs/league.toml --backend ray --workers 2
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from penaltyzoo.cli.common import command_line
+
+
+def add_league_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("league", help="league self-play of keepers and kickers (resumes if "
+                                      "interrupted); payoff matrix, Nash, ratings")
+    p.add_argument("config", type=Path, help="a league TOML, e.g. configs/league-small.toml")
+    p.add_argument("--seed", type=int, help="the league's seed (default: the config's)")
+    p.add_argument("--out", type=Path, help="league folder (default: RUNS/<name>-seed<seed>)")
+    p.add_argument("--runs", type=Path, default=Path("runs"), help="root of league folders")
+    p.add_argument("--backend", choices=["serial", "local", "ray"],
+                   help="where matches run (default: the config's, local processes)")
+    p.add_argument("--workers", type=int, help="worker processes / Ray CPUs")
+    p.add_argument("--ray-address", help="an existing Ray cluster (default: start a local one)")
+    p.add_argument("--report", type=Path, metavar="DIR",
+                   help="also write DIR/league.md and its figures when the league ends")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_league)
+
+
+def cmd_league(args: argparse.Namespace) -> int:
+    from penaltyzoo.league.config import load_league_config
+    from penaltyzoo.league.coordinator import League, default_league_dir
+    from penaltyzoo.league.report import write_league_report
+
+    overrides: dict = {}
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    run = {k: v for k, v in (("backend", args.backend), ("workers", args.workers),
+                             ("ray_address", args.ray_address)) if v is not None}
+    if run:
+        overrides["run"] = run
+    cfg = load_league_config(args.config, overrides)
+    out = args.out or default_league_dir(cfg, cfg.seed, args.runs)
+    summary = League(cfg, out, progress=not args.no_progress, command=command_line(),
+                     echo=print).run()
+    if summary.get("status") == "interrupted":
+        print(f"interrupted after generation {summary['generation']}; resume with: "
+              f"{summary['resume']}")
+        return 130
+    h = summary["headline"]
+    parts = [f"league {summary['run_dir']}: value {_num(h.get('value'))}"]
+    for side in ("keeper", "kicker"):
+        if h.get(f"latest_{side}"):
+            parts.append(f"latest {side} {h[f'latest_{side}']} exploitability "
+                         f"{_num(h.get(f'latest_{side}_exploitability'))}")
+    print("; ".join(parts))
+    if args.report:
+        print(f"report: {write_league_report(out, args.report)}")
+    return 0
+
+
+def _num(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.3f}"

@@ -1,0 +1,41 @@
+"""``penaltyzoo report``: the side-bias report of one or more run folders."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from penaltyzoo.core.provenance import header_lines, provenance
+from penaltyzoo.play.records import has_records, read_records
+
+
+def load_run(run_dir: str | Path):
+    """A run folder (finished or still running) as report.RunData; refuses foreign folders."""
+    from penaltyzoo.analysis.report import RunData
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise FileNotFoundError(f"run folder {run_dir} does not exist")
+    if not has_records(run_dir):
+        raise ValueError(f"{run_dir} is not a penaltyzoo run folder (no records/ with trial "
+                         "records in it)")
+    df = read_records(run_dir)
+    if df.empty:
+        raise ValueError(f"{run_dir} holds no trial records yet")
+    summary = None
+    if (run_dir / "summary.json").is_file():
+        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+    elif (run_dir / "state.json").is_file():
+        summary = {"status": "running"}
+    return RunData(name=run_dir.name, records=df, summary=summary)
+
+
+def report_runs(run_dirs: list[Path], out: Path | None, command: str) -> dict[str, Path]:
+    from penaltyzoo.analysis.report import write_report
+
+    runs = [load_run(d) for d in run_dirs]
+    out = Path(out) if out else Path(run_dirs[0]) / "report"
+    seeds = sorted({int(s) for r in runs if r.summary and (s := r.summary.get("seed")) is not None})
+    header = header_lines(provenance(command, seeds or None))
+    title = "penaltyzoo report: " + ", ".join(r.name for r in runs)
+    return write_report(runs, out, title, header_lines=header)

@@ -1,0 +1,100 @@
+"""Named action sets, for both roles in one shape: a table of :class:`Action` records.
+
+A keeper action is a dash: ``Action("dash", power, direction)`` with the direction relative to
+its body, which faces the kicker (+x), so +90 is a sideways dash to ``+y``, the keeper's left
+(see :mod:`penaltyzoo.core.sides`).  A kicker action is a shot: ``Action("shot", power,
+angle)`` with the angle measured at the ball from the line to the goal centre, positive toward
+the keeper's left.  Either way the left-right reflection of an action negates its angle.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+DASH, SHOT = "dash", "shot"
+
+
+class Action(NamedTuple):
+    """One entry of an action table."""
+
+    kind: str        # "dash" (keeper) or "shot" (kicker)
+    power: float     # 0..100
+    angle: float     # degrees: a dash's direction relative to the body, a shot's aim
+
+    def mirrored(self) -> Action:
+        return self._replace(angle=-self.angle + 0.0)
+
+
+def _dashes(*pairs: tuple[float, float]) -> tuple[Action, ...]:
+    return tuple(Action(DASH, power, direction) for power, direction in pairs)
+
+
+# The thesis keeper: 'move slightly / moderately / at full speed', left then right, as the
+# published code's sideways dashes at power 33.3, 66.6 and 100.
+_THESIS6 = _dashes((33.3, 90.0), (66.6, 90.0), (100.0, 90.0),
+                   (33.3, -90.0), (66.6, -90.0), (100.0, -90.0))
+STAY = Action(DASH, 0.0, 0.0)
+
+KEEPER_ACTION_SETS: dict[str, tuple[Action, ...]] = {
+    "thesis6": _THESIS6,
+    "thesis6_stay": _THESIS6 + (STAY,),
+}
+
+
+def keeper_action_set(name: str, stay: bool = False) -> tuple[Action, ...]:
+    if name not in KEEPER_ACTION_SETS:
+        raise ValueError(
+            f"unknown keeper_actions {name!r}; valid: {', '.join(KEEPER_ACTION_SETS)}"
+        )
+    actions = KEEPER_ACTION_SETS[name]
+    if stay and STAY not in actions:
+        actions = actions + (STAY,)
+    return actions
+
+
+def _key(action: Action) -> tuple:
+    # NaN angles (an angle the action does not fix) compare equal to each other here
+    return (action.kind, action.power, "nan" if math.isnan(action.angle) else action.angle)
+
+
+def mirror_permutation(actions: Sequence[Action]) -> tuple[int, ...] | None:
+    """For each action the index of its left-right reflection, if every reflection is in the
+    table (None otherwise)."""
+    index = {_key(a): i for i, a in enumerate(actions)}
+    out = []
+    for a in actions:
+        j = index.get(_key(a.mirrored()))
+        if j is None:
+            return None
+        out.append(j)
+    return tuple(out)
+
+
+def shot_label(angle: float, power: float) -> str:
+    """A shot's name in records and reports, e.g. ``shot[+22.6,100]``."""
+    return f"shot[{angle:+.1f},{power:g}]"
+
+
+KICKER_ACTION_SETS = ("box", "aim")
+
+
+def aim_points(n_aims: int, powers: Sequence[float], half_goal: float, margin: float,
+               distance: float) -> tuple[Action, ...]:
+    """Discrete shots: ``n_aims`` points evenly spread across the goal mouth x each power.
+
+    Points run from ``-(half_goal - margin)`` to ``+(half_goal - margin)`` and are returned as the
+    shot angles (deg) that aim at them from the penalty spot, so the set is mirror symmetric.
+    """
+    if n_aims < 1:
+        raise ValueError(f"kicker_aims must be at least 1, got {n_aims}")
+    if not powers or any(not 0 < p <= 100 for p in powers):
+        raise ValueError(f"kicker_powers must be non-empty, each in (0, 100], got {powers}")
+    if not 0 <= margin < half_goal:
+        raise ValueError(f"kicker_aim_margin must be in [0, {half_goal}), got {margin}")
+    ys = np.linspace(-(half_goal - margin), half_goal - margin, n_aims) if n_aims > 1 else [0.0]
+    return tuple(Action(SHOT, float(p), float(np.degrees(np.arctan2(y, distance))))
+                 for p in powers for y in ys)

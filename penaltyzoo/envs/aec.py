@@ -1,0 +1,356 @@
+"""The two-player penalty environment (PettingZoo AEC): ``kicker_0`` shoots once, then
+``keeper_0`` acts every cycle until the referee ends the trial.
+
+Each ``keeper_0`` step is one simulator cycle.  With ``run_up_cycles = k`` the keeper moves for
+``k`` cycles before the ball is struck, and the kicker's chosen shot stays hidden from it until
+the ball moves.  When the trial ends both agents are terminated (or truncated, at ``max_cycles``)
+and each takes one last dead step, kicker first, so each sees its final reward through ``last()``.
+Every trial ends with the flat trial record in ``infos[agent]["record"]``.
+
+    >>> import penaltyzoo
+    >>> env = penaltyzoo.env(preset="hfo", keeper_reward="shaped")
+    >>> env.reset(seed=1)
+    >>> for agent in env.agent_iter():
+    ...     obs, reward, terminated, truncated, info = env.last()
+    ...     env.step(None if terminated or truncated else env.action_space(agent).sample())
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from pettingzoo import AECEnv
+from pettingzoo.utils import wrappers
+
+from penaltyzoo.envs.actions import (
+    KICKER_ACTION_SETS,
+    Action,
+    aim_points,
+    keeper_action_set,
+    mirror_permutation,
+)
+from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
+from penaltyzoo.envs.rewards import KeeperReward
+from penaltyzoo.sim.physics import Simulator
+from penaltyzoo.sim.presets import Preset, make_preset
+
+KICKER, KEEPER = "kicker_0", "keeper_0"
+_PLAIN_INTS = (int, np.int64)
+
+
+def _check_number(name: str, value: Any, minimum: float | None = None,
+                  integer: bool = False) -> None:
+    ok = isinstance(value, (int, np.integer) if integer else (int, float, np.number)) and not (
+        isinstance(value, bool))
+    if not ok or (not integer and not math.isfinite(value)):
+        kind = "an integer" if integer else "a finite number"
+        raise ValueError(f"{name} must be {kind}, got {value!r}")
+    if minimum is not None and value < minimum:
+        raise ValueError(f"{name} must be at least {minimum}, got {value!r}")
+
+
+def _discrete_index(action: Any, n: int, what: str, where: str) -> int:
+    """An action of a Discrete(n) set as an int, or a ValueError that names the valid range."""
+    try:
+        # float("2") == int("2"): a string is refused by type, not parsed
+        valid = (not isinstance(action, (bool, np.bool_, str, bytes))
+                 and float(action) == int(action))
+        index = int(action)
+    except (TypeError, ValueError, OverflowError):
+        valid = False
+    if not valid or not 0 <= index < n:
+        raise ValueError(f"{what} must be an integer in [0, {n}) ({where}), got {action!r}")
+    return index
+
+
+class raw_env(AECEnv):
+    """The penalty game.  Keyword arguments (all validated, each error names its argument):
+
+    preset, preset_overrides: the physics (``hfo``, ``hfo_code``, ``spl``, or a ``Preset``).
+    noise: True/False, or {"ball", "kick", "keeper": bool}.
+    keeper_observation ("thesis" | "kinematic") with observation_options (thesis bins).
+    keeper_actions ("thesis6" | "thesis6_stay"), keeper_stay (add a no-dash action).
+    keeper_reward ("sparse" | "shaped"), outcome_rewards (per outcome), shaping_scale.
+    kicker_actions: "box" ([angle_deg, power] in Box) or "aim" (Discrete: kicker_aims points
+    across the goal x kicker_powers, kicker_aim_margin from the posts).
+    kicker_rewards: {"goal": 1, "other": -1} by default.  max_shot_angle bounds the Box angle.
+    run_up_cycles, max_cycles, centre_half_width (for the record's side), render_mode.
+    """
+
+    metadata = {
+        "name": "penaltyzoo/Penalty-v0",
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 10,
+        "is_parallelizable": False,
+    }
+    KICKER_ID, KEEPER_ID = KICKER, KEEPER
+
+    def __init__(
+        self,
+        preset: str | Preset = "hfo",
+        preset_overrides: Mapping[str, Any] | None = None,
+        noise: bool | Mapping[str, bool] = True,
+        keeper_observation: str = "thesis",
+        observation_options: Mapping[str, Any] | None = None,
+        keeper_actions: str = "thesis6",
+        keeper_stay: bool = False,
+        keeper_reward: str = "sparse",
+        outcome_rewards: Mapping[str, float] | None = None,
+        shaping_scale: float = 100.0,
+        kicker_actions: str = "box",
+        kicker_aims: int = 9,
+        kicker_powers: Sequence[float] = (40.0,),
+        kicker_aim_margin: float | None = None,
+        kicker_rewards: Mapping[str, float] | None = None,
+        max_shot_angle: float = 60.0,
+        run_up_cycles: int = 0,
+        max_cycles: int = 200,
+        centre_half_width: float | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        super().__init__()
+        self.preset = make_preset(preset, preset_overrides)
+        p = self.preset
+        _check_number("run_up_cycles", run_up_cycles, 0, integer=True)
+        _check_number("max_cycles", max_cycles, 1, integer=True)
+        _check_number("max_shot_angle", max_shot_angle, 0)
+        _check_number("shaping_scale", shaping_scale)
+        if not 0 < max_shot_angle < 90:
+            raise ValueError(f"max_shot_angle must be in (0, 90) degrees, got {max_shot_angle}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                f"got {render_mode!r}")
+        if kicker_actions not in KICKER_ACTION_SETS:
+            raise ValueError(
+                f"unknown kicker_actions {kicker_actions!r}; "
+                f"valid: {', '.join(KICKER_ACTION_SETS)}")
+        self.centre_half_width = (p.goal_width / 6 if centre_half_width is None
+                                  else float(centre_half_width))
+        _check_number("centre_half_width", self.centre_half_width, 0)
+        self.run_up_cycles = int(run_up_cycles)
+        self.max_cycles = int(max_cycles)
+        self.render_mode = render_mode
+
+        self.sim = Simulator(p, noise)
+        self.keeper_obs = make_keeper_observation(
+            keeper_observation, p, **dict(observation_options or {}))
+        self.kicker_obs = KickerObservation(p, self.run_up_cycles)
+        self.keeper_action_table = keeper_action_set(keeper_actions, keeper_stay)
+        self.reward_fn = KeeperReward(keeper_reward, outcome_rewards, shaping_scale)
+        self.kicker_rewards = {"goal": 1.0, "other": -1.0, **dict(kicker_rewards or {})}
+        if set(self.kicker_rewards) - {"goal", "other"}:
+            raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
+
+        self.kicker_mode = kicker_actions
+        if kicker_actions == "box":
+            self.kicker_action_table: tuple[Action, ...] = ()
+            kicker_space: spaces.Space = spaces.Box(
+                np.array([-max_shot_angle, 0.0], np.float32),
+                np.array([max_shot_angle, p.max_power], np.float32), dtype=np.float32)
+        else:
+            _check_number("kicker_aims", kicker_aims, 1, integer=True)
+            margin = p.ball_radius + p.post_radius if kicker_aim_margin is None else float(
+                kicker_aim_margin)
+            self.kicker_action_table = aim_points(int(kicker_aims), list(kicker_powers),
+                                                  p.half_goal, margin, p.penalty_distance)
+            kicker_space = spaces.Discrete(len(self.kicker_action_table))
+        self.config = {
+            "preset": p.name, "preset_overrides": dict(preset_overrides or {}),
+            "noise": noise if isinstance(noise, bool) else dict(noise),
+            "keeper_observation": keeper_observation,
+            "observation_options": dict(observation_options or {}),
+            "keeper_actions": keeper_actions, "keeper_stay": keeper_stay,
+            "keeper_reward": keeper_reward, "outcome_rewards": dict(outcome_rewards or {}),
+            "shaping_scale": shaping_scale, "kicker_actions": kicker_actions,
+            "kicker_aims": kicker_aims, "kicker_powers": list(kicker_powers),
+            "kicker_aim_margin": kicker_aim_margin, "kicker_rewards": self.kicker_rewards,
+            "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
+            "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
+        }
+
+        self.possible_agents = [KICKER, KEEPER]
+        self.observation_spaces = {KICKER: self.kicker_obs.space,
+                                   KEEPER: self.keeper_obs.space}
+        self.action_spaces = {KICKER: kicker_space,
+                              KEEPER: spaces.Discrete(len(self.keeper_action_table))}
+        self.keeper_mirror_action = mirror_permutation(self.keeper_action_table)
+        self._renderer = None
+        self.np_random, _ = seeding.np_random(None)
+        self.agents: list[str] = []
+
+    # PettingZoo asks for the same space object on every call: these read fixed dicts
+    def observation_space(self, agent: str) -> spaces.Space:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Space:
+        return self.action_spaces[agent]
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, seed: int | None = None, options: dict | None = None) -> None:
+        if seed is not None:
+            self.np_random, _ = seeding.np_random(seed)
+        self.sim.reset(self.np_random)
+        self.reward_fn.reset()
+        self.agents = self.possible_agents[:]
+        self.rewards = {a: 0.0 for a in self.agents}
+        self._cumulative_rewards = {a: 0.0 for a in self.agents}
+        self.terminations = {a: False for a in self.agents}
+        self.truncations = {a: False for a in self.agents}
+        self._state = self.sim.state()
+        self.infos = {a: {"cycle": 0, "kicked": False, "state": self._state}
+                      for a in self.agents}
+        self.agent_selection = KICKER
+        self._shot_taken = False
+        self._keeper_steps = 0
+        self._keeper_return = 0.0
+        self._kicker_return = 0.0
+        if self.render_mode == "human":
+            self.render()
+
+    # ------------------------------------------------------------------ observe
+    def observe(self, agent: str) -> np.ndarray:
+        if agent == KEEPER:
+            return self.keeper_obs.encode(self._state)
+        return self.kicker_obs.encode(self._state)
+
+    # ------------------------------------------------------------------ step
+    def step(self, action: Any) -> None:
+        agent = self.agent_selection
+        if self.terminations[agent] or self.truncations[agent]:
+            self._was_dead_step(action)
+            return
+        self._cumulative_rewards[agent] = 0.0
+        if agent == KICKER:
+            self._kick(action)
+            self.agent_selection = KEEPER
+            return
+        dash = self.keeper_action_table[self._keeper_index(action)]
+        ended = self.sim.step(dash.power, dash.angle)
+        self._keeper_steps += 1
+        self._state = self.sim.state()
+        truncated = not ended and self.sim.cycle >= self.max_cycles
+        if truncated:
+            self.sim.end("timeout")
+        outcome = self.sim.outcome
+        keeper_r = self.reward_fn(self._state, outcome)
+        self.rewards[KEEPER] = keeper_r
+        self._keeper_return += keeper_r
+        info = self.infos[KEEPER]
+        info["cycle"] = self.sim.cycle
+        info["kicked"] = self.sim.kicked
+        info["state"] = self._state
+        if outcome is not None:
+            kicker_r = self.kicker_rewards["goal" if outcome == "goal" else "other"]
+            self.rewards[KICKER] = kicker_r
+            self._kicker_return += kicker_r
+            self._finish(truncated)
+        else:
+            self.rewards[KICKER] = 0.0
+        self._accumulate_rewards()
+        if self.render_mode == "human":
+            self.render()
+
+    def _finish(self, truncated: bool) -> None:
+        record = self.sim.record(self.centre_half_width, truncated)
+        record["keeper_reward"] = self._keeper_return
+        record["kicker_reward"] = self._kicker_return
+        record["keeper_steps"] = self._keeper_steps
+        for a in self.agents:
+            if truncated:
+                self.truncations[a] = True
+            else:
+                self.terminations[a] = True
+            self.infos[a] = {"cycle": self.sim.cycle, "kicked": self.sim.kicked,
+                             "state": self._state, "outcome": record["outcome"],
+                             "record": record}
+        self.agent_selection = KICKER
+
+    def _keeper_index(self, action: Any) -> int:
+        n = len(self.keeper_action_table)
+        if type(action) in _PLAIN_INTS and 0 <= action < n:      # the usual case, quickly
+            return int(action)
+        return _discrete_index(action, n, "keeper action",
+                               f"keeper_actions {self.config['keeper_actions']!r}")
+
+    def _kick(self, action: Any) -> None:
+        if self.kicker_mode == "aim":
+            index = _discrete_index(action, len(self.kicker_action_table), "kicker action",
+                                    "kicker_actions 'aim'")
+            shot = self.kicker_action_table[index]
+            angle, power = shot.angle, shot.power
+        else:
+            space = self.action_spaces[KICKER]
+            try:
+                arr = np.asarray(action, dtype=np.float64)
+            except (TypeError, ValueError):
+                arr = None
+            if arr is None or arr.shape != (2,) or not np.all(np.isfinite(arr)):
+                raise ValueError(
+                    "kicker action must be a finite array [angle_deg, power] of shape (2,), "
+                    f"got {action!r}")
+            if np.any(arr < space.low - 1e-6) or np.any(arr > space.high + 1e-6):
+                raise ValueError(
+                    f"kicker action {arr.tolist()} is outside the action space: angle in "
+                    f"[{space.low[0]}, {space.high[0]}] deg, power in [0, {space.high[1]}]")
+            angle, power = float(arr[0]), float(arr[1])
+        self.sim.set_shot(angle, power, at_cycle=self.run_up_cycles)
+        self._shot_taken = True
+        self.rewards = {a: 0.0 for a in self.agents}
+        self._accumulate_rewards()
+
+    # ------------------------------------------------------------------ render
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            import gymnasium
+
+            gymnasium.logger.warn("render() called without a render_mode; set render_mode.")
+            return None
+        if self._renderer is None:
+            from penaltyzoo.envs.render import Renderer
+
+            self._renderer = Renderer(self.preset, self.render_mode, self.metadata["render_fps"])
+        return self._renderer.draw(self.sim)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _forwarded(name: str, checked: bool = True) -> property:
+    def get(self):
+        if checked and not self._has_reset:
+            raise AttributeError(f"{name} cannot be accessed before reset")
+        return getattr(self.env, name)
+
+    return property(get, doc=f"The wrapped env's {name}.")
+
+
+class _OrderEnforcingWrapper(wrappers.OrderEnforcingWrapper):
+    """PettingZoo's OrderEnforcingWrapper with the attributes an agent loop reads every cycle
+    as properties: the same values and the same errors before reset as the wrapper's
+    ``__getattr__``, which costs ~0.6 us a read (a wrapped ``last()`` reads six of them)."""
+
+    agents = _forwarded("agents")
+    agent_selection = _forwarded("agent_selection")
+    terminations = _forwarded("terminations")
+    truncations = _forwarded("truncations")
+    rewards = _forwarded("rewards")
+    infos = _forwarded("infos")
+    _cumulative_rewards = _forwarded("_cumulative_rewards", checked=False)
+
+    def __str__(self) -> str:
+        return str(self.env)
+
+
+def env(**kwargs: Any) -> AECEnv:
+    """The penalty environment with PettingZoo's standard safety wrappers."""
+    # raw_env validates actions itself (a ValueError naming the valid range), so only the
+    # order-enforcing wrapper is needed.
+    return _OrderEnforcingWrapper(raw_env(**kwargs))

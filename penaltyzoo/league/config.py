@@ -1,0 +1,254 @@
+"""League configs: TOML files like ``configs/league-small.toml``, validated on load.
+
+A league is two populations, keepers and kickers.  Each member is an agent spec
+(:class:`penaltyzoo.train.config.AgentSpec`) with a name; a member with ``learner = true``
+trains, and frozen copies of it (snapshots) join its population on a schedule.  The other
+members are fixed entries: scripted agents, or trained ones loaded from a ``checkpoint``.
+
+A generation is, for each learner, ``matches_per_generation`` matches of ``trials_per_match``
+trials against opponents the matchmaker draws; every pair of frozen entries is evaluated once
+over ``eval_trials`` trials for the payoff matrix.  Errors name the key and the valid choices.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from penaltyzoo.train.config import AgentSpec, _format_errors, check_env_keys
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+RATING_MODELS = ("PlackettLuce", "BradleyTerryFull", "BradleyTerryPart",
+                 "ThurstoneMostellerFull", "ThurstoneMostellerPart")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Matchmaking(_Strict):
+    """How a learner's opponents are drawn, match by match, in these proportions:
+
+    ``self_play``: the latest weights of a main learner of the other population;
+    ``uniform``: an entry of the other population's pool, uniformly;
+    ``pfsp``: prioritised fictitious self-play over the pool, weighted by ``pfsp_weighting`` of
+    the learner's win rate ``x`` against each entry (over its last ``pfsp_window`` matches with
+    it; 0.5 before the first): AlphaStar's ``hard`` = ``(1 - x)^pfsp_p`` or ``variance`` =
+    ``x (1 - x)``.  Modes with no candidate are dropped and the rest renormalised.
+    """
+
+    self_play: float = Field(0.5, ge=0.0)
+    uniform: float = Field(0.0, ge=0.0)
+    pfsp: float = Field(0.5, ge=0.0)
+    pfsp_weighting: Literal["hard", "variance"] = "hard"
+    pfsp_p: float = Field(2.0, gt=0.0)
+    pfsp_window: int = Field(20, ge=1)
+
+    @model_validator(mode="after")
+    def _some_mode(self) -> Matchmaking:
+        if self.self_play + self.uniform + self.pfsp <= 0:
+            raise ValueError("matchmaking: self_play, uniform and pfsp must not all be 0")
+        return self
+
+
+class Snapshots(_Strict):
+    """When a learner is copied into its population as a frozen entry: every ``every``
+    generations (0: never on a schedule), whenever it won at least ``win_rate`` of its trials
+    in a generation (beat its current opponents by that margin), and always at the start
+    (``initial``) and at the end."""
+
+    every: int = Field(2, ge=0)
+    win_rate: float | None = Field(None, gt=0.0, le=1.0)
+    initial: bool = True
+
+
+class Member(AgentSpec):
+    """One member of a population: an agent spec with a name.
+
+    ``learner``: it trains; ``role`` ``main`` (matchmaking as configured) or ``exploiter``
+    (plays only the latest main learners of the other population, unless ``opponents`` says
+    otherwise).  ``opponents``: names of the other population's members to play, and no one
+    else (a fixed entry, or a learner meaning its latest weights).  ``in_pool = false``: its
+    snapshots are evaluated but never drawn as training opponents (a held-out comparison).
+    A fixed entry with ``in_pool = false`` is a probe: evaluated, never trained against.
+    ``reset_on_snapshot``: start again from the initial weights after each snapshot (AlphaStar's
+    exploiters).  ``checkpoint``: weights to start from (a learner) or to play with (a fixed
+    entry), e.g. a ``penaltyzoo train`` run's.
+    """
+
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-\[\],+]+$")
+    learner: bool = False
+    role: Literal["main", "exploiter"] = "main"
+    opponents: tuple[str, ...] = ()
+    in_pool: bool = True
+    reset_on_snapshot: bool = False
+    checkpoint: str | None = None
+    matchmaking: Matchmaking | None = None     # this learner's own, instead of the league's
+    snapshots: Snapshots | None = None         # this learner's own, instead of the league's
+
+    @model_validator(mode="after")
+    def _learner_only(self) -> Member:
+        if not self.learner:
+            for key in ("opponents", "matchmaking", "snapshots"):
+                if getattr(self, key):
+                    raise ValueError(f"member {self.name!r}: {key} is for learners only "
+                                     "(set learner = true)")
+            if self.reset_on_snapshot or self.role != "main":
+                raise ValueError(f"member {self.name!r}: role and reset_on_snapshot are for "
+                                 "learners only (set learner = true)")
+        return self
+
+
+class LeagueSettings(_Strict):
+    generations: int = Field(10, ge=1)
+    matches_per_generation: int = Field(4, ge=1)   # per learner
+    trials_per_match: int = Field(50, ge=1)
+    eval_trials: int = Field(100, ge=1)            # per pair of frozen entries
+    # every discrete shot of the env as a held-out fixed kicker ("shot[+22.6,100]"), so each
+    # keeper's save rate against any pure shot, and hence its guaranteed one, can be read off
+    probe_shots: bool = False
+
+
+class Ratings(_Strict):
+    """OpenSkill, updated trial by trial as each match is applied.  A learner's skill drifts by
+    ``tau`` per rated match; a frozen entry's does not (tau = 0: its uncertainty only shrinks)."""
+
+    model: Literal[RATING_MODELS] = "PlackettLuce"  # type: ignore[valid-type]
+    tau: float = Field(0.3, ge=0.0)
+    top_k: int = Field(5, ge=1)
+
+
+class Run(_Strict):
+    """How the league runs; none of it changes the results."""
+
+    backend: Literal["serial", "local", "ray"] = "local"
+    workers: int = Field(2, ge=1)
+    ray_address: str | None = None
+    max_retries: int = Field(3, ge=0)             # re-runs of a task whose worker died
+    summary_every: int = Field(1, ge=1)           # generations between printed summaries
+    flush_every: int = Field(2000, ge=1)          # trial records between Parquet parts
+
+
+class Report(_Strict):
+    """``scenario_check_trials`` > 0 adds the scripted measurement of the scenario
+    (:func:`penaltyzoo.league.scenario_check.check_scenario`) to the report."""
+
+    scenario_check_trials: int = Field(0, ge=0)
+
+
+class LeagueConfig(_Strict):
+    name: str = Field(min_length=1)
+    description: str = ""
+    seed: int = 0
+    scenario: str | None = None        # a penaltyzoo.envs.scenarios name; env keys override it
+    env: dict[str, Any] = Field(default_factory=dict)
+    keepers: tuple[Member, ...] = Field(min_length=1)
+    kickers: tuple[Member, ...] = Field(min_length=1)
+    league: LeagueSettings = LeagueSettings()
+    matchmaking: Matchmaking = Matchmaking()
+    snapshots: Snapshots = Snapshots()
+    ratings: Ratings = Ratings()
+    run: Run = Run()
+    report: Report = Report()
+
+    @field_validator("env")
+    @classmethod
+    def _env_keys(cls, value: dict[str, Any]) -> dict[str, Any]:
+        return check_env_keys(value)
+
+    @field_validator("scenario")
+    @classmethod
+    def _scenario(cls, value: str | None) -> str | None:
+        from penaltyzoo.envs.scenarios import SCENARIOS
+
+        if value is not None and value not in SCENARIOS:
+            raise ValueError(f"unknown scenario {value!r}; valid: {', '.join(SCENARIOS)}")
+        return value
+
+    @model_validator(mode="after")
+    def _members(self) -> LeagueConfig:
+        names = [m.name for m in (*self.keepers, *self.kickers)]
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"member names must be unique across keepers and kickers; "
+                             f"repeated: {repeated}")
+        if not any(m.learner for m in (*self.keepers, *self.kickers)):
+            raise ValueError("a league needs at least one member with learner = true")
+        for own, other in (("keepers", "kickers"), ("kickers", "keepers")):
+            others = {m.name: m for m in getattr(self, other)}
+            for m in getattr(self, own):
+                bad = [o for o in m.opponents if o not in others]
+                if bad:
+                    raise ValueError(f"{own} member {m.name!r}: opponents {bad} are not "
+                                     f"{other}; valid: {', '.join(others)}")
+                if m.learner and m.role == "exploiter" and not m.opponents and not any(
+                        o.learner and o.role == "main" for o in others.values()):
+                    raise ValueError(f"{own} member {m.name!r} is an exploiter, but the "
+                                     f"{other} have no main learner to exploit; give it "
+                                     "opponents")
+        return self
+
+    def resolved_env(self) -> dict[str, Any]:
+        """The env keyword arguments: the scenario's, then ``env`` on top."""
+        from penaltyzoo.envs.scenarios import scenario_env
+
+        return scenario_env(self.scenario, self.env) if self.scenario else dict(self.env)
+
+    def members(self, population: str) -> tuple[Member, ...]:
+        return self.keepers if population == "keeper" else self.kickers
+
+
+def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
+                        ) -> LeagueConfig:
+    """Validate a league config dict and check that its env and every member can be built."""
+    try:
+        cfg = LeagueConfig.model_validate(dict(data))
+    except ValidationError as err:
+        raise ValueError(f"invalid league config {source}:\n{_format_errors(err)}") from None
+    from penaltyzoo.envs.aec import raw_env
+    from penaltyzoo.play.agent import build_agent
+
+    try:
+        env = raw_env(**cfg.resolved_env())
+    except (ValueError, TypeError) as err:
+        raise ValueError(f"invalid league config {source}: env: {err}") from None
+    if cfg.league.probe_shots and not env.kicker_action_table:
+        raise ValueError(f"invalid league config {source}: league.probe_shots needs a discrete "
+                         "set of shots: env.kicker_actions = 'aim'")
+    for population, members in (("keeper", cfg.keepers), ("kicker", cfg.kickers)):
+        for m in members:
+            try:
+                agent = build_agent(m.spec, population, env, 0, **m.args)
+                if m.checkpoint is not None:
+                    agent.load(m.checkpoint)
+            except (ValueError, TypeError, FileNotFoundError) as err:
+                raise ValueError(f"invalid league config {source}: {population}s member "
+                                 f"{m.name!r}: {err}") from None
+    env.close()
+    return cfg
+
+
+def load_league_config(path: str | Path, overrides: Mapping[str, Any] | None = None
+                       ) -> LeagueConfig:
+    """Read and validate a league TOML; ``overrides`` replace top-level keys (e.g. seed)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"league config file {path} does not exist")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"league config {path} is not valid TOML: {err}") from None
+    for key, value in (overrides or {}).items():
+        if isinstance(value, Mapping) and isinstance(data.get(key), Mapping):
+            data[key] = {**data[key], **value}
+        else:
+            data[key] = value
+    return parse_league_config(data, str(path))

@@ -1,0 +1,80 @@
+"""The check that a scenario is genuinely mixed: scripted keepers (the oracle and guessing
+oracles) against every pure shot of the scenario, played as league evaluation tasks, and the
+matrix game they make."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from penaltyzoo.analysis.gametheory import payoff_matrix, solve_zero_sum
+from penaltyzoo.envs.actions import shot_label
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.scenarios import scenario_env
+from penaltyzoo.league.backends import SerialBackend
+from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.train.run import derive_seed
+
+
+@dataclass(frozen=True)
+class ScenarioCheck:
+    """Scripted keepers x scripted kickers in one scenario, and the matrix game they make."""
+
+    scenario: str
+    rate: pd.DataFrame          # keeper non-goal rate, keepers x kickers
+    n: pd.DataFrame             # trials per cell
+    miss_rate: pd.Series        # per kicker: wide or off the post, over all its trials
+    keeper_mix: pd.Series
+    kicker_mix: pd.Series
+    value: float
+    best_pure_keeper: tuple[str, float]    # the keeper whose worst case is best, and that worst
+    best_pure_kicker: tuple[str, float]    # the kicker whose worst case is best (keeper's rate)
+
+    @property
+    def mixed(self) -> bool:
+        """True when neither side has a pure best strategy: the best pure keeper guarantees
+        less than the value, and the best pure kicker concedes more than it."""
+        return (self.best_pure_keeper[1] < self.value - 1e-9
+                and self.best_pure_kicker[1] > self.value + 1e-9)
+
+
+def check_scenario(name: str = "contested", trials: int = 200, seed: int = 0,
+                   guesses: Sequence[float] = (-4.0, -2.0, 2.0, 4.0), backend: Any = None,
+                   env_overrides: Mapping[str, Any] | None = None) -> ScenarioCheck:
+    """Play the oracle and guessing oracles against every pure shot of the scenario (and the
+    thesis's spread kicker), ``trials`` trials a pair, and solve the matrix game."""
+    env_kwargs = scenario_env(name, env_overrides)
+    env = raw_env(**env_kwargs)
+    shots = list(env.kicker_action_table)
+    keepers = [AgentPayload("oracle", "oracle", {}, None)] + [
+        AgentPayload(f"guess[{g:+g}]", "guess", {"guess_y": g}, None) for g in guesses]
+    kickers = [AgentPayload(shot_label(s.angle, s.power), "fixed",
+                            {"angle": s.angle, "power": s.power}, None) for s in shots]
+    kickers.append(AgentPayload("spread[-30,30]", "spread", {"angle_range": [-30, 30]}, None))
+    for payload in keepers:                 # fail here, not in a worker, on a bad spec
+        build_agent(payload.spec, "keeper", env, 0, **payload.args)
+    tasks = []
+    for i, keeper in enumerate(keepers):
+        matches = tuple(MatchPlan(j, kicker, derive_seed(seed, "scenario", name, i, j), trials)
+                        for j, kicker in enumerate(kickers))
+        tasks.append(Task(f"scenario/{i}", env_kwargs, "keeper", keeper, False, matches))
+    results = (backend or SerialBackend()).map(run_task, tasks)
+    rows = [{**row, "keeper": match.keeper, "kicker": match.kicker}
+            for result in results for match in result.matches for row in match.rows]
+    df = pd.DataFrame(rows)
+    payoff = payoff_matrix(df)
+    missed = df["outcome"].isin(["wide", "post"])
+    miss = missed.groupby(df["kicker"], sort=False).mean().reindex(payoff.rate.columns)
+    keeper_mix, kicker_mix, value = solve_zero_sum(payoff.rate)
+    worst_for_keeper = payoff.rate.min(axis=1)
+    worst_for_kicker = payoff.rate.max(axis=0)
+    return ScenarioCheck(
+        scenario=name, rate=payoff.rate, n=payoff.n, miss_rate=miss,
+        keeper_mix=keeper_mix, kicker_mix=kicker_mix, value=float(value),
+        best_pure_keeper=(str(worst_for_keeper.idxmax()), float(worst_for_keeper.max())),
+        best_pure_kicker=(str(worst_for_kicker.idxmin()), float(worst_for_kicker.min())),
+    )

@@ -1,0 +1,289 @@
+"""The protocol every keeper and kicker implements, and how agents are named by a spec.
+
+An agent is any object with the methods of :class:`Agent`.  The runner calls them in this order
+for each trial::
+
+    agent.act(observation, info)                  # each time it is the agent's turn
+    agent.learn(obs, action, reward, next_obs,    # after each of its actions, once the outcome
+                terminated, truncated)            # of that action is known
+    agent.end_trial(record)                       # with the finished trial's record (a dict)
+
+``setup(context)`` is called once before the first trial, with the spaces and the physics preset;
+``train(False)`` switches exploration and learning off for evaluation.  :class:`BaseAgent` gives
+every method a sensible default, so a scripted kicker only writes ``act``.
+
+A spec names an agent: a registered short name (``spread``, ``oracle``, ``dqn``...) or
+``module:Class``, with keyword arguments given apart.  Registered names come from the entry-point
+groups ``penaltyzoo.kickers`` and ``penaltyzoo.keepers`` (the built-in players in ``agents/``
+are declared there too, which is how this package finds them without importing them) and from
+:func:`register`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import json
+import os
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from importlib.metadata import entry_points
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+import gymnasium as gym
+import numpy as np
+
+from penaltyzoo.envs.actions import Action, mirror_permutation
+from penaltyzoo.envs.observations import SignedPermutation
+
+__all__ = [
+    "REQUIRED_METHODS", "ROLES", "Agent", "AgentContext", "BaseAgent", "agent_context",
+    "atomic_write_text", "build_agent", "corrupt_checkpoint", "make_agent", "read_json_checkpoint",
+    "register", "registered_names", "resolve",
+]
+
+ROLES = ("keeper", "kicker")
+_GROUPS = {"keeper": "penaltyzoo.keepers", "kicker": "penaltyzoo.kickers"}
+REQUIRED_METHODS = ("act", "learn", "end_trial", "setup", "train", "save", "load")
+
+
+@dataclass(frozen=True)
+class AgentContext:
+    """What an agent is told about the game before it plays."""
+
+    role: str
+    observation_space: gym.Space
+    action_space: gym.Space
+    preset: Any                      # physics.Preset: the numbers of the simulator
+    env_config: Mapping[str, Any] = field(default_factory=dict)  # the env's keyword arguments
+    seed: int = 0
+    # The action table of each role (discrete sets; empty for a continuous one).
+    keeper_actions: tuple[Action, ...] = ()
+    kicker_actions: tuple[Action, ...] = ()
+    # The pitch is left-right symmetric.  mirror_observation(obs) is the observation of the
+    # reflected state, as an explicit signed permutation of the features; mirror_action[a] the
+    # reflected action (discrete sets only).  None where there is no reflection.
+    mirror_observation: SignedPermutation | None = None
+    mirror_action: tuple[int, ...] | None = None
+
+
+@runtime_checkable
+class Agent(Protocol):
+    """A keeper or a kicker."""
+
+    name: str
+
+    def setup(self, context: AgentContext) -> None: ...
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any: ...
+
+    def learn(
+        self,
+        observation: np.ndarray,
+        action: Any,
+        reward: float,
+        next_observation: np.ndarray,
+        terminated: bool,
+        truncated: bool,
+    ) -> None: ...
+
+    def end_trial(self, record: Mapping[str, Any]) -> None: ...
+
+    def train(self, mode: bool = True) -> None: ...
+
+    def save(self, path: str | Path) -> None: ...
+
+    def load(self, path: str | Path) -> None: ...
+
+
+class BaseAgent:
+    """Defaults for every method of :class:`Agent`: acts randomly, learns nothing, saves nothing."""
+
+    name = "agent"
+    role = ""
+
+    def __init__(self) -> None:
+        self.context: AgentContext | None = None
+        self.training = True
+        self.rng = np.random.default_rng(0)
+
+    def setup(self, context: AgentContext) -> None:
+        self.context = context
+        self.rng = np.random.default_rng(context.seed)
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
+        assert self.context is not None, f"{self.name}: setup() was not called"
+        space = self.context.action_space
+        if isinstance(space, gym.spaces.Discrete):
+            return int(self.rng.integers(space.n))
+        return self.rng.uniform(space.low, space.high).astype(space.dtype)
+
+    def learn(self, observation, action, reward, next_observation, terminated, truncated) -> None:
+        return None
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        return None
+
+    def train(self, mode: bool = True) -> None:
+        self.training = mode
+
+    def new_phase(self, carry_replay: bool = True, carry_exploration: bool = True) -> None:
+        """A curriculum moved on; learners may forget their replay or restart exploring."""
+        return None
+
+    def save(self, path: str | Path) -> None:
+        """A scripted agent's state is its random generator: enough to resume a run exactly.
+        Learners override this with their weights and the rest."""
+        payload = {"format": "penaltyzoo-agent-rng", "name": self.name,
+                   "rng": self.rng.bit_generator.state}
+        atomic_write_text(Path(path), json.dumps(payload))
+
+    def load(self, path: str | Path) -> None:
+        what = f"{self.name} checkpoint"
+        payload = read_json_checkpoint(path, "penaltyzoo-agent-rng", what)
+        try:
+            self.rng.bit_generator.state = payload["rng"]
+        except (ValueError, KeyError, TypeError, AttributeError) as err:
+            raise corrupt_checkpoint(path, what, err) from None
+
+
+def corrupt_checkpoint(path: str | Path, what: str, reason: object) -> ValueError:
+    """The error for a checkpoint that cannot be used, naming the file and what it should be."""
+    return ValueError(f"checkpoint {path} is corrupt or not a {what}: {reason}")
+
+
+def read_json_checkpoint(path: str | Path, format_tag: str, what: str) -> dict[str, Any]:
+    """A JSON checkpoint's payload: ``FileNotFoundError`` if there is no file, the
+    :func:`corrupt_checkpoint` error if it is not JSON or carries another format tag."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist")
+    try:
+        payload = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as err:
+        raise corrupt_checkpoint(path, what, err) from None
+    if not isinstance(payload, dict) or payload.get("format") != format_tag:
+        tag = payload.get("format") if isinstance(payload, dict) else None
+        raise corrupt_checkpoint(path, what, f"format tag {tag!r}, expected {format_tag!r}")
+    return payload
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write then rename, so an interrupted save never leaves half a file."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+# --------------------------------------------------------------------------- the registry
+
+_registered: dict[str, dict[str, Callable[..., Any]]] = {"keeper": {}, "kicker": {}}
+
+
+def register(role: str, name: str, factory: Callable[..., Any]) -> None:
+    """Register ``factory`` (usually a class) under a short ``name`` for ``role``."""
+    _check_role(role)
+    _registered[role][name] = factory
+
+
+def _check_role(role: str) -> None:
+    if role not in ROLES:
+        raise ValueError(f"role must be one of {list(ROLES)}, got {role!r}")
+
+
+def _entry_points(role: str) -> dict[str, Any]:
+    return {ep.name: ep for ep in entry_points(group=_GROUPS[role])}
+
+
+def registered_names(role: str) -> list[str]:
+    """Every short name a spec may use for ``role``."""
+    _check_role(role)
+    return sorted(set(_entry_points(role)) | set(_registered[role]))
+
+
+def resolve(spec: str, role: str) -> Callable[..., Any]:
+    """The factory a spec names, or a ``ValueError`` that lists the valid names."""
+    _check_role(role)
+    if not isinstance(spec, str) or not spec:
+        raise ValueError(f"{role} spec must be a non-empty string, got {spec!r}")
+    if spec in _registered[role]:
+        return _registered[role][spec]
+    eps = _entry_points(role)
+    if spec in eps:
+        return eps[spec].load()
+    if ":" in spec:
+        module_name, _, attr = spec.partition(":")
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as err:
+            raise ValueError(
+                f"{role} spec {spec!r}: cannot import module {module_name!r} ({err})"
+            ) from err
+        try:
+            return getattr(module, attr)
+        except AttributeError:
+            raise ValueError(
+                f"{role} spec {spec!r}: module {module_name!r} has no attribute {attr!r}"
+            ) from None
+    raise ValueError(
+        f"unknown {role} {spec!r}; registered {role}s: {', '.join(registered_names(role))}; "
+        "or give 'module:Class'"
+    )
+
+
+def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:
+    """Build the agent a spec names, with keyword arguments, and check it keeps the protocol."""
+    factory = resolve(spec, role)
+    if inspect.isclass(factory):
+        missing = [m for m in REQUIRED_METHODS if not callable(getattr(factory, m, None))]
+        if missing:
+            raise TypeError(
+                f"{role} spec {spec!r}: {factory.__qualname__} does not implement the agent "
+                f"protocol (missing {', '.join(missing)}); subclass penaltyzoo.BaseAgent"
+            )
+    try:
+        agent = factory(**kwargs)
+    except TypeError as err:
+        raise ValueError(f"{role} spec {spec!r}: bad keyword arguments {kwargs}: {err}") from err
+    if not isinstance(agent, Agent):
+        missing = [m for m in REQUIRED_METHODS if not callable(getattr(agent, m, None))]
+        raise TypeError(
+            f"{role} spec {spec!r} made a {type(agent).__qualname__}, which does not implement "
+            f"the agent protocol (missing {', '.join(missing) or 'name'})"
+        )
+    return agent
+
+
+def agent_context(env: Any, role: str, seed: int = 0) -> AgentContext:
+    """What an agent of ``role`` is told about a penalty ``raw_env`` (its spaces, physics and
+    the left-right reflections of its observations and actions)."""
+    _check_role(role)
+    raw = env.unwrapped
+    agent_id = raw.KEEPER_ID if role == "keeper" else raw.KICKER_ID
+    if role == "keeper":
+        mirror_obs = raw.keeper_obs.mirror
+        mirror_act = raw.keeper_mirror_action
+    else:
+        mirror_obs = raw.kicker_obs.mirror
+        mirror_act = (mirror_permutation(raw.kicker_action_table)
+                      if raw.kicker_action_table else None)
+    return AgentContext(
+        role=role,
+        observation_space=raw.observation_space(agent_id),
+        action_space=raw.action_space(agent_id),
+        preset=raw.preset,
+        env_config=dict(raw.config),
+        seed=int(seed),
+        keeper_actions=tuple(raw.keeper_action_table),
+        kicker_actions=tuple(raw.kicker_action_table),
+        mirror_observation=mirror_obs,
+        mirror_action=mirror_act,
+    )
+
+
+def build_agent(spec: str, role: str, env: Any, seed: int = 0, **kwargs: Any) -> Agent:
+    """make_agent, then setup against ``env``: the one call runners and views use."""
+    agent = make_agent(spec, role, **kwargs)
+    agent.setup(agent_context(env, role, seed))
+    return agent

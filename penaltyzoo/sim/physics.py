@@ -1,0 +1,459 @@
+"""The penalty simulator: one pymunk ``Space`` holding ball, keeper, kicker, posts and field.
+
+Motion follows rcssserver, once per cycle and in its order: ``vel += accel`` (accel capped),
+``|vel|`` capped, noise ``vel += polar(U(0, rand*|vel|), U(-pi, pi))``, ``pos += vel``,
+``vel *= decay``.  Velocities here are in metres per cycle; the pymunk bodies are kinematic and
+pymunk integrates ``pos += vel * dt`` with ``dt`` = one cycle in seconds, so SI units hold inside
+the space.
+
+pymunk has no continuous collision detection and a ball at the 3 m/cycle cap moves 35 ball radii
+a cycle, so the ball is never left to pymunk's contact solver: each cycle its path is swept
+against the posts with ``Space.segment_query_first`` and against the keeper's capture circle by
+solving the relative motion of the two centres exactly.  The earliest event in the cycle wins.
+
+Outcomes follow HFO's referee and the RoboCup rule that a miss, a stopped ball or a ball that never
+arrives counts for the keeper.  Nothing in this module knows about learning.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+
+from penaltyzoo.core.sides import side_of
+from penaltyzoo.sim.presets import Preset
+from penaltyzoo.sim.state import SimState
+
+OUTCOMES = ("goal", "save", "parried", "post", "wide", "stopped", "timeout")
+
+_POSTS = 0b1
+_MOVERS = 0b10
+# Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level
+# ``__setattr__`` that pymunk's bodies route every attribute assignment through
+_set_velocity = pymunk.Body.velocity.fset
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Which of rcssserver's noise sources are on."""
+
+    ball: bool = True
+    kick: bool = True
+    keeper: bool = True
+
+    @classmethod
+    def of(cls, value: bool | Noise | dict) -> Noise:
+        if isinstance(value, Noise):
+            return value
+        if isinstance(value, bool):
+            return cls(value, value, value)
+        if isinstance(value, dict):
+            unknown = set(value) - {"ball", "kick", "keeper"}
+            if unknown:
+                raise ValueError(
+                    f"noise: unknown source(s) {sorted(unknown)}; valid: ball, kick, keeper"
+                )
+            return cls(**{k: bool(v) for k, v in value.items()})
+        raise ValueError(f"noise must be a bool or a dict of ball/kick/keeper, got {value!r}")
+
+    @property
+    def off(self) -> bool:
+        return not (self.ball or self.kick or self.keeper)
+
+
+class _Uniforms:
+    """U(0, 1) draws taken from a generator in blocks: one numpy call per block, not per draw.
+
+    The sequence is a pure function of the generator's state, so a seeded reset replays it.
+    """
+
+    BLOCK = 512
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+        self.buffer: list[float] = []
+        self.i = 0
+
+    def __call__(self) -> float:
+        if self.i >= len(self.buffer):
+            self.buffer = self.rng.random(self.BLOCK).tolist()
+            self.i = 0
+        u = self.buffer[self.i]
+        self.i += 1
+        return u
+
+    def polar(self, max_length: float) -> tuple[float, float]:
+        """rcssserver's noise vector: length U(0, max_length), direction U(-pi, pi)."""
+        i = self.i
+        if i + 2 <= len(self.buffer):      # the usual case, without two calls of self()
+            u_length, u_angle = self.buffer[i], self.buffer[i + 1]
+            self.i = i + 2
+        else:
+            u_length = self()
+            u_angle = self()
+        length = u_length * max_length
+        angle = (2.0 * u_angle - 1.0) * math.pi
+        return length * math.cos(angle), length * math.sin(angle)
+
+
+def _first_contact(rx: float, ry: float, dx: float, dy: float, radius: float) -> float | None:
+    """Earliest t in [0, 1] with |r + t d| <= radius, for a point starting outside the circle."""
+    a = dx * dx + dy * dy
+    if a == 0.0:
+        return None
+    b = rx * dx + ry * dy
+    c = rx * rx + ry * ry - radius * radius
+    disc = b * b - a * c
+    if b >= 0.0 or disc < 0.0:        # moving apart, or passing wide
+        return None
+    t = (-b - math.sqrt(disc)) / a
+    return t if t <= 1.0 else None
+
+
+class Simulator:
+    """One penalty at a time.  ``reset``, then ``set_shot`` and ``step`` once per cycle."""
+
+    def __init__(self, preset: Preset, noise: bool | Noise | dict = True) -> None:
+        self.preset = preset
+        self.noise = Noise.of(noise)
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.dt = preset.cycle_seconds
+        p = preset
+        self.ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.keeper_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.kicker_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        movers = pymunk.ShapeFilter(categories=_MOVERS, mask=0)
+        for body, radius in ((self.ball_body, p.ball_radius), (self.keeper_body, p.player_radius),
+                             (self.kicker_body, p.player_radius)):
+            shape = pymunk.Circle(body, radius)
+            shape.filter = movers      # contacts are resolved by the sweeps, not the solver
+            self.space.add(body, shape)
+        static = self.space.static_body
+        self.posts = []
+        for sign in (1.0, -1.0):
+            post = pymunk.Circle(static, p.post_radius, offset=(0.0, sign * p.half_goal))
+            post.filter = pymunk.ShapeFilter(categories=_POSTS)
+            self.posts.append(post)
+        half_w = p.field_width / 2
+        lines = [
+            pymunk.Segment(static, (0.0, -half_w), (0.0, half_w), 0.0),      # goal line
+            pymunk.Segment(static, (p.field_length, -half_w), (p.field_length, half_w), 0.0),
+            pymunk.Segment(static, (-p.goal_depth, half_w), (p.field_length, half_w), 0.0),
+            pymunk.Segment(static, (-p.goal_depth, -half_w), (p.field_length, -half_w), 0.0),
+        ]
+        for line in lines:
+            line.sensor = True
+            line.filter = pymunk.ShapeFilter(categories=0, mask=0)
+        self.space.add(*self.posts, *lines)
+        self._post_filter = pymunk.ShapeFilter(mask=_POSTS)
+        # per-cycle constants, computed once (the same expressions as their uses had)
+        self._keeper_y_limit = p.keeper_y_limit
+        self._mouth_x = p.post_radius + p.player_radius
+        self._back_x = -p.goal_depth + p.player_radius
+        self._half_width = p.field_width / 2
+        self.rng = None
+        self.reset(np.random.default_rng(0))
+
+    # ------------------------------------------------------------------ state
+    def reset(self, rng: np.random.Generator, keeper_y: float = 0.0) -> None:
+        p = self.preset
+        if rng is not self.rng or not hasattr(self, "uniform"):
+            self.uniform = _Uniforms(rng)
+        self.rng = rng
+        self.cycle = 0
+        # positions are kept as floats and mirrored into the pymunk bodies, which are read once
+        # per cycle after pymunk has integrated them
+        self.bx, self.by = p.penalty_distance, 0.0
+        self.kx, self.ky = 0.0, float(keeper_y)
+        self.ball_body.position = (self.bx, self.by)
+        self.keeper_body.position = (self.kx, self.ky)
+        self.kicker_body.position = (
+            p.penalty_distance + p.ball_radius + p.player_radius + p.kicker_gap, 0.0)
+        self.ball_vel = (0.0, 0.0)
+        self.keeper_vel = (0.0, 0.0)
+        self.shot: tuple[float, float] | None = None   # (angle_deg, power)
+        self.kick_cycle = 0
+        self.kicked = False
+        self.shot_speed = math.nan
+        self.touched = False
+        self.hit_post = False
+        self.inside_capture = False
+        self.outcome: str | None = None
+        self.crossing_y = math.nan
+        self._last_dir = (-1.0, 0.0)
+        self._post_normal = (1.0, 0.0)
+        self.trail: list[tuple[float, float]] = [(self.bx, self.by)]
+
+    @property
+    def ball_pos(self) -> tuple[float, float]:
+        return (self.bx, self.by)
+
+    @property
+    def keeper_pos(self) -> tuple[float, float]:
+        return (self.kx, self.ky)
+
+    @property
+    def done(self) -> bool:
+        return self.outcome is not None
+
+    def state(self) -> SimState:
+        """Ball and keeper now: positions in m, velocities in m/cycle."""
+        bv, kv = self.ball_vel, self.keeper_vel
+        return SimState(self.bx, self.by, bv[0], bv[1], self.kx, self.ky, kv[0], kv[1])
+
+    # ------------------------------------------------------------------ actions
+    def set_shot(self, angle_deg: float, power: float, at_cycle: int | None = None) -> None:
+        """Arm the kick: struck at the start of cycle ``at_cycle`` (default: the next cycle)."""
+        if self.kicked or self.shot is not None:
+            raise RuntimeError("the kicker may touch the ball only once per trial")
+        self.shot = (float(angle_deg), float(power))
+        self.kick_cycle = self.cycle if at_cycle is None else max(at_cycle, self.cycle)
+
+    def _kick_accel(self) -> tuple[float, float]:
+        p = self.preset
+        angle_deg, power = self.shot
+        accel = p.kick_speed(power)
+        th = math.radians(angle_deg)
+        ax, ay = -accel * math.cos(th), accel * math.sin(th)
+        if self.noise.kick and power > 0:
+            pos_rate = 0.5 + 0.25 * p.kicker_gap / p.kickable_margin
+            speed = math.hypot(*self.ball_vel)
+            speed_rate = 0.5 + 0.5 * speed / (p.ball_speed_max * p.ball_decay)
+            nx, ny = self.uniform.polar(p.kick_rand * power / p.max_power
+                                        * (pos_rate + speed_rate))
+            ax, ay = ax + nx, ay + ny
+        norm = math.hypot(ax, ay)
+        if norm > p.ball_accel_max:
+            ax, ay = ax * p.ball_accel_max / norm, ay * p.ball_accel_max / norm
+        return ax, ay
+
+    @functools.lru_cache(maxsize=64)  # noqa: B019  (a handful of actions, one simulator)
+    def dash_accel(self, power: float, direction_deg: float) -> tuple[float, float]:
+        """The acceleration a dash gives, relative to a body facing +x (the kicker)."""
+        p = self.preset
+        if power == 0.0:
+            return 0.0, 0.0
+        mag = p.effort * power * p.dash_power_rate * p.dash_rate(direction_deg)
+        mag = max(-p.player_accel_max, min(p.player_accel_max, mag))
+        th = math.radians(direction_deg)
+        return mag * math.cos(th), mag * math.sin(th)
+
+    def _accelerate(self, vel, accel, speed_max, rand, noisy):
+        vx, vy = vel[0] + accel[0], vel[1] + accel[1]
+        speed = math.hypot(vx, vy)
+        if speed > speed_max:
+            vx, vy = vx * speed_max / speed, vy * speed_max / speed
+            speed = speed_max
+        if noisy and speed > 0.0:
+            nx, ny = self.uniform.polar(rand * speed)
+            vx, vy = vx + nx, vy + ny
+        return vx, vy
+
+    # ------------------------------------------------------------------ one cycle
+    def step(self, keeper_power: float = 0.0, keeper_dir_deg: float = 0.0) -> bool:
+        """Advance one cycle with the keeper dashing; returns True when the trial has ended."""
+        if self.outcome is not None:
+            raise RuntimeError("the trial has ended; reset() first")
+        p = self.preset
+        ball_accel = (0.0, 0.0)
+        if self.shot is not None and not self.kicked and self.cycle >= self.kick_cycle:
+            ball_accel = self._kick_accel()
+            self.kicked = True
+        bv = self.ball_vel
+        if ball_accel[0] != 0.0 or ball_accel[1] != 0.0 or bv[0] != 0.0 or bv[1] != 0.0:
+            bv = self._accelerate(bv, ball_accel, p.ball_speed_max, p.ball_rand,
+                                  self.noise.ball)
+        if self.kicked and self.shot_speed != self.shot_speed:     # NaN: the kick cycle
+            self.shot_speed = math.hypot(*bv)
+        kv = self._accelerate(self.keeper_vel, self.dash_accel(keeper_power, keeper_dir_deg),
+                              p.player_speed_max, p.player_rand, self.noise.keeper)
+        kv = self._confine_keeper(kv)
+
+        t_end, event = 1.0, None
+        if bv[0] != 0.0 or bv[1] != 0.0:
+            t_end, event = self._sweep(bv, kv)
+        # kinematic bodies: pymunk moves each by velocity * dt, which is one cycle's displacement
+        dt = self.dt
+        _set_velocity(self.ball_body, (bv[0] * t_end / dt, bv[1] * t_end / dt))
+        _set_velocity(self.keeper_body, (kv[0] / dt, kv[1] / dt))
+        self.space.step(dt)
+        self.bx, self.by = self.ball_body.position
+        self.kx, self.ky = self.keeper_body.position
+        self.cycle += 1
+        self.trail.append((self.bx, self.by))
+        self.ball_vel = self._post_event_velocity(event, bv)
+        self.keeper_vel = (kv[0] * p.player_decay, kv[1] * p.player_decay)
+        self._referee(event)
+        return self.outcome is not None
+
+    def _confine_keeper(self, kv: tuple[float, float]) -> tuple[float, float]:
+        """The posts stop a keeper that stands in its goal mouth; the field edges stop it too."""
+        kx, ky = self.kx, self.ky
+        vx, vy = kv
+        ny = ky + vy
+        limit = self._keeper_y_limit
+        if kx + vx < self._mouth_x and abs(ny) > limit >= abs(ky):
+            vy = math.copysign(limit, ny) - ky
+        if kx + vx < self._back_x:
+            vx = self._back_x - kx
+        return vx, vy
+
+    def _sweep(self, bv, kv):
+        """The earliest of capture, post and goal-line crossing within this cycle."""
+        p = self.preset
+        t_end, event = 1.0, None
+        bx, by = self.bx, self.by
+        # keeper capture: relative motion of the centres, exact
+        rx, ry = bx - self.kx, by - self.ky
+        R = p.capture_distance
+        inside = rx * rx + ry * ry <= R * R
+        if inside and not self.inside_capture:
+            t_end, event = 0.0, "capture"
+        elif not inside:
+            self.inside_capture = False
+            t = _first_contact(rx, ry, bv[0] - kv[0], bv[1] - kv[1], R)
+            if t is not None:
+                t_end, event = t, "capture"
+        x1, y1 = bx + bv[0], by + bv[1]
+        # posts: a swept circle against the static post shapes, once the ball is near the line
+        if min(bx, x1) <= p.ball_radius + p.post_radius:
+            # only a hit the ball moves into counts: a ball that left a post last cycle starts
+            # touching it (alpha 0) and would otherwise stick there
+            for hit in self.space.segment_query((bx, by), (x1, y1), p.ball_radius,
+                                                self._post_filter):
+                nx, ny = hit.normal
+                if hit.alpha < t_end and bv[0] * nx + bv[1] * ny < 0.0:
+                    t_end, event = hit.alpha, "post"
+                    self._post_normal = (nx, ny)
+        # goal line: the ball's centre crossing x = 0
+        if bx > 0.0 >= x1:
+            t = bx / (bx - x1)
+            if t < t_end:
+                t_end, event = t, "line"
+        elif event is None and not (0.0 <= x1 <= p.field_length
+                                    and abs(y1) <= self._half_width):
+            event = "out"
+        if event == "capture" and p.catch_probability < 1.0 and (
+                self.uniform() >= p.catch_probability):
+            event = "parry"
+        return t_end, event
+
+    def _post_event_velocity(self, event, bv):
+        p = self.preset
+        vx, vy = bv
+        if event == "capture":
+            self._last_dir = (vx, vy)
+            return (0.0, 0.0)
+        if event in ("post", "parry"):
+            if event == "post":
+                nx, ny = self._post_normal
+                e = p.post_restitution
+                self.hit_post = True
+            else:
+                d = math.hypot(self.bx - self.kx, self.by - self.ky) or 1.0
+                nx, ny = (self.bx - self.kx) / d, (self.by - self.ky) / d
+                e = p.parry_restitution
+                self.touched = True
+                self.inside_capture = True
+            dot = vx * nx + vy * ny
+            if dot < 0.0:
+                vx, vy = vx - (1.0 + e) * dot * nx, vy - (1.0 + e) * dot * ny
+        if vx != 0.0 or vy != 0.0:
+            self._last_dir = (vx, vy)
+        return (vx * p.ball_decay, vy * p.ball_decay)
+
+    def _referee(self, event) -> None:
+        p = self.preset
+        bx, by = self.bx, self.by
+        if event == "line":
+            self.crossing_y = by
+            self.outcome = "goal" if abs(by) <= p.goal_limit else self._not_goal("wide")
+        elif event == "capture":
+            # a catch after an earlier parry is still a save: the keeper ends holding the ball
+            self.outcome = "save"
+            self.touched = True
+            self.crossing_y = self._extrapolate()
+        elif event == "out" or not (-p.goal_depth <= bx <= p.field_length
+                                    and abs(by) <= self._half_width):
+            self.outcome = self._not_goal("wide")
+            self.crossing_y = self._extrapolate()
+        elif not self.kicked:
+            if self.cycle >= p.max_trial_cycles:
+                self.outcome = "timeout"
+        elif math.hypot(*self.ball_vel) < p.stop_speed:
+            self.outcome = self._not_goal("stopped")
+            self.crossing_y = self._extrapolate()
+        elif (self.cycle - self.kick_cycle >= p.ball_timeout_cycles
+              or self.cycle >= p.max_trial_cycles):
+            self.outcome = self._not_goal("timeout")
+            self.crossing_y = self._extrapolate()
+
+    def _not_goal(self, default: str) -> str:
+        """A ball that did not go in: touched by the keeper first, then off a post."""
+        if self.touched:
+            return "parried"
+        if self.hit_post:
+            return "post"
+        return default
+
+    def _extrapolate(self) -> float:
+        """Where the ball's present line of travel meets the goal line (NaN if it never would)."""
+        dx, dy = self._last_dir
+        if not self.kicked or dx >= 0.0:
+            return math.nan
+        return self.by + dy * (-self.bx / dx)
+
+    def end(self, outcome: str = "timeout") -> None:
+        """End the trial from outside (the env's max_cycles)."""
+        if self.outcome is None:
+            self.outcome = outcome
+            self.crossing_y = self._extrapolate()
+
+    # ------------------------------------------------------------------ the record
+    def record(self, centre_half_width: float, truncated: bool = False) -> dict:
+        """The flat trial record of records.TRIAL_FIELDS."""
+        angle, power = self.shot if self.shot is not None else (math.nan, math.nan)
+        kx, ky = self.kx, self.ky
+        return {
+            "outcome": self.outcome or "timeout",
+            "shot_angle_deg": angle,
+            "shot_power": power,
+            "shot_speed": self.shot_speed,
+            "crossing_y": self.crossing_y,
+            "side": side_of(self.crossing_y, centre_half_width),
+            "keeper_x": kx,
+            "keeper_y": ky,
+            "cycles": self.cycle,
+            "touched": self.touched,
+            "hit_post": self.hit_post,
+            "truncated": truncated,
+            "preset": self.preset.name,
+        }
+
+    # ------------------------------------------------------------------ geometry helpers
+    def predicted_crossing(self) -> tuple[float, float]:
+        """With noise off, where (y) and in how many cycles the ball meets the goal line."""
+        return predict_crossing(self.preset, self.bx, self.by, *self.ball_vel)
+
+
+def predict_crossing(preset: Preset, bx: float, by: float, vx: float, vy: float
+                     ) -> tuple[float, float]:
+    """(y, cycles) at which a ball at (bx, by) moving (vx, vy) m/cycle crosses x = 0.
+
+    Uses rcssserver's closed form: after n cycles the ball has moved v (1 - d^n)/(1 - d).
+    Returns (nan, inf) when it stops first or moves away from the goal.
+    """
+    if vx >= 0.0:
+        return math.nan, math.inf
+    d = preset.ball_decay
+    need = bx / -vx                     # (1 - d^n)/(1 - d) must reach this
+    frac = 1.0 - need * (1.0 - d)
+    if frac <= 0.0:
+        return math.nan, math.inf
+    n = math.log(frac) / math.log(d)
+    return by + vy * need, n

@@ -1,0 +1,1 @@
+"""Training: configs, curricula, the resumable training run and multi-seed experiments."""

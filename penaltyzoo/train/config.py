@@ -1,0 +1,229 @@
+"""Experiment configs: TOML files in ``configs/``, validated on load.
+
+A config names the environment (the keyword arguments of :class:`penaltyzoo.envs.aec.raw_env`), the
+keeper (an agent spec and its arguments), and an ordered list of phases, each against a kicker,
+with a promotion rule and a trial budget: one phase is plain training, several are the thesis's
+transfer-learning curriculum.  An unknown key, a wrong type or an impossible value is an error
+that names the key.  See ``configs/thesis-shaped.toml`` for a commented example.
+"""
+
+from __future__ import annotations
+
+import inspect
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from penaltyzoo.sim.physics import OUTCOMES
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+
+def check_env_keys(value: dict[str, Any]) -> dict[str, Any]:
+    """A config's ``env`` table: keyword arguments of raw_env, render_mode excepted."""
+    from penaltyzoo.envs.aec import raw_env
+
+    valid = [p for p in inspect.signature(raw_env.__init__).parameters if p != "self"]
+    unknown = sorted(set(value) - set(valid))
+    if unknown:
+        raise ValueError(f"unknown env key(s) {unknown}; valid keys: {', '.join(valid)}")
+    if "render_mode" in value:
+        raise ValueError("env.render_mode is set by the command (render), not the config")
+    return value
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class AgentSpec(_Strict):
+    """``spec``: a registered name or ``module:Class``; ``args``: its keyword arguments."""
+
+    spec: str = Field(min_length=1)
+    args: dict[str, Any] = Field(default_factory=dict)
+
+
+class Promotion(_Strict):
+    """When a phase is passed.
+
+    ``streak``: ``k`` trials in a row whose outcome is in ``counts`` (the thesis: 25 saves; its
+    published code counted every trial that was not a goal: ``counts = ["save", "parried",
+    "post", "wide", "stopped", "timeout"]``).  ``rate``: a share of ``counts`` outcomes of at least
+    ``rate`` over the last ``window`` trials.  ``never``: train for the whole budget.
+    """
+
+    rule: Literal["streak", "rate", "never"] = "streak"
+    k: int = Field(25, ge=1)
+    counts: tuple[str, ...] = ("save",)
+    rate: float = Field(0.9, gt=0.0, le=1.0)
+    window: int = Field(100, ge=1)
+
+    @field_validator("counts")
+    @classmethod
+    def _outcomes(cls, value: tuple[str, ...]) -> tuple[str, ...]:
+        bad = [v for v in value if v not in OUTCOMES]
+        if bad or not value:
+            raise ValueError(f"counts must be outcomes from {list(OUTCOMES)}, got {list(value)}")
+        return value
+
+
+class Carry(_Strict):
+    """What a phase hands to the next besides the network weights (always carried)."""
+
+    replay: bool = True
+    exploration: bool = True
+
+
+class Phase(_Strict):
+    """One stage of training against one kicker.
+
+    ``remedy = "weak_side"`` is the thesis's remedy (section 4.2.1): before the phase the keeper
+    plays ``probe_trials`` greedy trials against the previous phase's kicker, its weak side is
+    measured (side_bias; the lower save rate where the test is not significant), and the
+    phase's kicker is built with ``side`` set to it (e.g. the ``corner`` kicker).
+    """
+
+    name: str = Field(min_length=1)
+    kicker: AgentSpec
+    promotion: Promotion = Promotion()
+    max_trials: int = Field(10_000, ge=1)
+    carry: Carry = Carry()
+    remedy: Literal["none", "weak_side"] = "none"
+    probe_trials: int = Field(200, ge=10)
+
+
+class Evaluation(_Strict):
+    """The final greedy evaluation: against the last phase's kicker unless ``kicker`` is given."""
+
+    trials: int = Field(1000, ge=0)
+    kicker: AgentSpec | None = None
+
+
+class RunSettings(_Strict):
+    checkpoint_every: int = Field(250, ge=1)   # trials between checkpoints
+    flush_every: int = Field(200, ge=1)        # trials between Parquet parts
+
+
+class Config(_Strict):
+    name: str = Field(min_length=1)
+    description: str = ""
+    seed: int = 0
+    env: dict[str, Any] = Field(default_factory=dict)
+    keeper: AgentSpec
+    phases: tuple[Phase, ...] = Field(min_length=1)
+    evaluation: Evaluation = Evaluation()
+    run: RunSettings = RunSettings()
+
+    @field_validator("env")
+    @classmethod
+    def _env_keys(cls, value: dict[str, Any]) -> dict[str, Any]:
+        return check_env_keys(value)
+
+    @model_validator(mode="after")
+    def _unique_phase_names(self) -> Config:
+        names = [p.name for p in self.phases]
+        if len(set(names)) != len(names):
+            raise ValueError(f"phase names must be unique, got {names}")
+        if self.phases[0].remedy != "none":
+            raise ValueError("phases.0.remedy: the first phase has no earlier phase to probe")
+        return self
+
+    def eval_kicker(self) -> AgentSpec:
+        return self.evaluation.kicker or self.phases[-1].kicker
+
+
+def _format_errors(err: ValidationError) -> str:
+    lines = []
+    for e in err.errors():
+        key = ".".join(str(p) for p in e["loc"]) or "(top level)"
+        msg = e["msg"]
+        if e["type"] == "extra_forbidden":
+            msg = "unknown key"
+        lines.append(f"  {key}: {msg}")
+    return "\n".join(lines)
+
+
+def parse_config(data: Mapping[str, Any], source: str = "<config>") -> Config:
+    """Validate a config dict (as read from TOML) and check that its env can be built."""
+    try:
+        cfg = Config.model_validate(dict(data))
+    except ValidationError as err:
+        raise ValueError(f"invalid config {source}:\n{_format_errors(err)}") from None
+    from penaltyzoo.envs.aec import raw_env
+
+    try:
+        raw_env(**cfg.env).close()
+    except (ValueError, TypeError) as err:
+        raise ValueError(f"invalid config {source}: env: {err}") from None
+    return cfg
+
+
+def load_config(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Config:
+    """Read and validate a TOML config; ``overrides`` replace top-level keys (e.g. seed)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"config file {path} does not exist")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"config {path} is not valid TOML: {err}") from None
+    data.update(overrides or {})
+    return parse_config(data, str(path))
+
+
+def dump_toml(data: Mapping[str, Any]) -> str:
+    """A small TOML writer for resolved configs (tables, arrays, strings, numbers, booleans)."""
+    out: list[str] = []
+    _emit_table(out, [], dict(data))
+    return "\n".join(out).strip() + "\n"
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v) if v == v else "nan"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    if isinstance(v, Mapping):
+        return "{" + ", ".join(f"{_key(k)} = {_value(x)}" for k, x in v.items()) + "}"
+    if v is None:
+        raise ValueError("TOML has no null: leave the key out instead")
+    raise ValueError(f"cannot write {type(v).__name__} to TOML")
+
+
+def _key(k: str) -> str:
+    return k if k.replace("_", "").replace("-", "").isalnum() else _value(k)
+
+
+def _emit_table(out: list[str], path: list[str], table: dict[str, Any]) -> None:
+    scalars = {k: v for k, v in table.items() if v is not None and not isinstance(v, Mapping)
+               and not (isinstance(v, (list, tuple)) and v and all(isinstance(x, Mapping)
+                                                                  for x in v))}
+    if path:
+        out.append("")
+        out.append(f"[{'.'.join(_key(p) for p in path)}]")
+    for k, v in scalars.items():
+        out.append(f"{_key(k)} = {_value(v)}")
+    for k, v in table.items():
+        if isinstance(v, Mapping):
+            _emit_table(out, path + [k], {kk: vv for kk, vv in v.items() if vv is not None})
+        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, Mapping) for x in v):
+            for item in v:
+                out.append("")
+                out.append(f"[[{'.'.join(_key(p) for p in path + [k])}]]")
+                sub = {kk: vv for kk, vv in item.items() if vv is not None}
+                for kk, vv in sub.items():
+                    out.append(f"{_key(kk)} = {_value(vv)}")
+
+
+def config_to_dict(cfg: Config) -> dict[str, Any]:
+    return cfg.model_dump(mode="json", exclude_none=True)

@@ -1,0 +1,172 @@
+"""The house rules of the package's layout, read from its source with ``ast``.
+
+One folder a layer, imports only going down (see the README's Architecture section)::
+
+    cli > studies > league > train > play > envs > sim          analysis, core: leaves
+
+A module may import its own layer and the layers below it; ``analysis`` may import only
+``core``, and ``core`` nothing of the package.  The built-in players in ``agents/`` import the
+package (up to ``play``), never the reverse.  No import cycles, no import of another module's
+private names, and no function-local import of a package module (the graph stays visible at
+the top of every file).
+"""
+
+from __future__ import annotations
+
+import ast
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+ORDER = ["core", "analysis", "sim", "envs", "play", "train", "league", "studies", "cli"]
+LEAVES = {"core": set(), "analysis": {"core"}}
+AGENTS_MAY_IMPORT = {"core", "analysis", "sim", "envs", "play"}
+
+
+def _modules() -> dict[str, Path]:
+    mods = {}
+    for top in ("penaltyzoo", "agents"):
+        for path in sorted((ROOT / top).rglob("*.py")):
+            name = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+            mods[name.removesuffix(".__init__")] = path
+    return mods
+
+
+MODULES = _modules()
+
+
+def _target(module: str, node: ast.ImportFrom) -> str:
+    if not node.level:
+        return node.module or ""
+    package = module if MODULES[module].name == "__init__.py" else module.rpartition(".")[0]
+    parts = package.split(".")
+    base = parts[: len(parts) - node.level + 1]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
+def _imports(module: str) -> list[tuple[str, str, int, bool]]:
+    """(imported module, imported name or '', line, at module level) of every import."""
+    tree = ast.parse(MODULES[module].read_text(encoding="utf-8"))
+    top = {id(n) for n in tree.body}
+    # imports under `if TYPE_CHECKING:` or `try:` at the top level count as module level
+    for n in tree.body:
+        if isinstance(n, (ast.If, ast.Try)):
+            top |= {id(c) for c in ast.walk(n)}
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [(a.name, "", node.lineno, id(node) in top) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            target = _target(module, node)
+            for a in node.names:
+                full = f"{target}.{a.name}"
+                if full in MODULES:
+                    out.append((full, "", node.lineno, id(node) in top))
+                else:
+                    out.append((target, a.name, node.lineno, id(node) in top))
+    return out
+
+
+def _layer(module: str) -> str | None:
+    parts = module.split(".")
+    if parts[0] == "agents":
+        return "agents"
+    return parts[1] if len(parts) > 1 and parts[1] in ORDER else None   # None: the root
+
+
+def _ours(name: str) -> bool:
+    return name.split(".")[0] in ("penaltyzoo", "agents")
+
+
+def _allowed(src: str, dst: str) -> bool:
+    a, b = _layer(src), _layer(dst)
+    if b is None:                  # the package root re-exports everything: nobody imports it
+        return a is None
+    if a is None:
+        return b != "agents"
+    if a == "agents":
+        return b in AGENTS_MAY_IMPORT | {"agents"}
+    if b == "agents":
+        return False
+    if a in LEAVES:
+        return b == a or b in LEAVES[a]
+    return ORDER.index(b) <= ORDER.index(a)
+
+
+def _violations(check) -> list[str]:
+    found = []
+    for module in MODULES:
+        for target, name, line, at_top in _imports(module):
+            msg = check(module, target, name, at_top)
+            if msg:
+                found.append(f"{MODULES[module].relative_to(ROOT)}:{line}: {msg}")
+    return found
+
+
+def test_imports_only_go_down_the_layers():
+    def check(module, target, name, at_top):
+        dst = target if target in MODULES else target.rpartition(".")[0] if name else target
+        if _ours(target) and dst in MODULES and not _allowed(module, dst):
+            return f"{_layer(module) or 'root'} imports {dst} ({_layer(dst) or 'root'})"
+        return None
+
+    assert not _violations(check), "\n".join(_violations(check))
+
+
+def test_no_private_name_of_another_module_is_imported():
+    def check(module, target, name, at_top):
+        if _ours(target) and target != module and name.startswith("_") and not (
+                name.startswith("__")):
+            return f"imports private {name} from {target}"
+        return None
+
+    assert not _violations(check), "\n".join(_violations(check))
+
+
+def test_no_function_local_import_of_a_package_module():
+    def check(module, target, name, at_top):
+        if _ours(target) and not at_top:
+            return f"imports {target}{'.' + name if name else ''} inside a function"
+        return None
+
+    assert not _violations(check), "\n".join(_violations(check))
+
+
+def test_no_import_cycle():
+    graph = defaultdict(set)
+    for module in MODULES:
+        for target, name, _, at_top in _imports(module):
+            dst = target if target in MODULES else None
+            if at_top and dst and dst != module:
+                graph[module].add(dst)
+    cycles, state = [], {}
+
+    def visit(node: str, path: list[str]) -> None:
+        state[node] = "open"
+        for nxt in sorted(graph[node]):
+            if state.get(nxt) == "open":
+                cycles.append(" -> ".join(path[path.index(nxt):] + [nxt]))
+            elif nxt not in state:
+                visit(nxt, path + [nxt])
+        state[node] = "done"
+
+    for module in sorted(MODULES):
+        if module not in state:
+            visit(module, [module])
+    assert not cycles, "\n".join(cycles)
+
+
+@pytest.mark.parametrize("src, dst, ok", [
+    ("penaltyzoo.cli.main", "penaltyzoo.sim.physics", True),
+    ("penaltyzoo.sim.physics", "penaltyzoo.envs.aec", False),
+    ("penaltyzoo.analysis.tables", "penaltyzoo.core.sides", True),
+    ("penaltyzoo.analysis.tables", "penaltyzoo.play.records", False),
+    ("penaltyzoo.train.run", "penaltyzoo.league.tasks", False),
+    ("penaltyzoo.play.match", "agents.dqn", False),
+    ("agents.dqn", "penaltyzoo.play.agent", True),
+    ("agents.dqn", "penaltyzoo.train.run", False),
+])
+def test_the_rules_themselves(src, dst, ok):
+    assert _allowed(src, dst) is ok
