@@ -19,9 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import KEEPER, raw_env
 from penaltyzoo.play.agent import build_agent
-from penaltyzoo.play.match import Match, trial_seed
+from penaltyzoo.play.match import Match
 from penaltyzoo.train.config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]

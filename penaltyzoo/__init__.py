@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import pettingzoo as _pz
 
+from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.version import __version__
 from penaltyzoo.envs.aec import KEEPER, KICKER, env, raw_env
 from penaltyzoo.play import gym_views as _gym_views  # noqa: F401  (registers the Gymnasium views)
@@ -25,7 +26,7 @@ from penaltyzoo.play.agent import (
     registered_names,
 )
 from penaltyzoo.play.match import Match
-from penaltyzoo.sim.physics import OUTCOMES, Simulator
+from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import PRESETS, Preset, make_preset
 
 __all__ = [

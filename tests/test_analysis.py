@@ -18,6 +18,7 @@ from penaltyzoo.analysis.stats import (
     two_sided_fisher,
     wilson_interval,
 )
+from penaltyzoo.core import outcomes
 from penaltyzoo.core.sides import side_of
 
 try:  # tests/ may or may not become a package
@@ -167,8 +168,8 @@ def test_misses_do_not_change_the_on_target_save_rate():
 
 
 def test_on_target_constant():
-    assert analysis.ON_TARGET == {"goal", "save", "parried", "stopped", "timeout"}
-    assert analysis.ON_TARGET | analysis.MISSES == set(analysis.OUTCOMES)
+    assert outcomes.ON_TARGET == {"goal", "save", "parried", "stopped", "timeout"}
+    assert outcomes.ON_TARGET | outcomes.MISSES == set(outcomes.OUTCOMES)
 
 
 def test_side_recomputed_from_crossing_y():
@@ -212,7 +213,7 @@ def test_outcome_table_shares():
     df = pd.concat([make_records(100, 0.7, seed=1, miss_rate=0.2, phase="a"),
                     make_records(50, 0.7, seed=2, phase="b")], ignore_index=True)
     t = analysis.outcome_table(df, by="phase")
-    assert len(t) == 2 * len(analysis.OUTCOMES)
+    assert len(t) == 2 * len(outcomes.OUTCOMES)
     for phase, part in t.groupby("phase"):
         assert part["share"].sum() == pytest.approx(1.0)
         direct = df.loc[df["phase"] == phase, "outcome"].value_counts()

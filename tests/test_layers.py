@@ -137,7 +137,7 @@ def test_no_function_local_import_of_a_package_module():
 def test_no_import_cycle():
     graph = defaultdict(set)
     for module in MODULES:
-        for target, name, _, at_top in _imports(module):
+        for target, _name, _, at_top in _imports(module):
             dst = target if target in MODULES else None
             if at_top and dst and dst != module:
                 graph[module].add(dst)

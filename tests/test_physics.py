@@ -11,8 +11,9 @@ import math
 import numpy as np
 import pytest
 
+from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.sides import LEFT, RIGHT
-from penaltyzoo.sim.physics import OUTCOMES, Simulator
+from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import make_preset
 
 # --- the reference's numbers (hfo-physics.md)

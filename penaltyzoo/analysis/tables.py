@@ -33,12 +33,9 @@ from penaltyzoo.analysis.stats import (
     two_sided_fisher,
     wilson_interval,
 )
+from penaltyzoo.core.outcomes import ON_TARGET, OUTCOMES
 from penaltyzoo.core.sides import CENTRE, LEFT, RIGHT, SIDES
 
-OUTCOMES: tuple[str, ...] = ("goal", "save", "parried", "post", "wide", "stopped", "timeout")
-MISSES: frozenset[str] = frozenset({"wide", "post"})
-# On target = the keeper had to deal with it; a wide shot or one off the post did not need it.
-ON_TARGET: frozenset[str] = frozenset(OUTCOMES) - MISSES
 NO_SIDE = "none"
 SIDE_ORDER: tuple[str, ...] = (*SIDES, NO_SIDE)
 

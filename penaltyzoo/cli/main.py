@@ -116,7 +116,8 @@ def cmd_train(args: argparse.Namespace) -> int:
 def _play_eval(env, keeper, kicker, trials: int, seed: int, progress: bool):
     import pandas as pd
 
-    from penaltyzoo.play.match import Match, full_record, trial_seed
+    from penaltyzoo.core.seeds import trial_seed
+    from penaltyzoo.play.match import Match, full_record
 
     match = Match(env, keeper, kicker)
     rows = []

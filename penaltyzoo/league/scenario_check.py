@@ -11,13 +11,13 @@ from typing import Any
 import pandas as pd
 
 from penaltyzoo.analysis.gametheory import payoff_matrix, solve_zero_sum
+from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.backends import SerialBackend
 from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
 from penaltyzoo.play.agent import build_agent
-from penaltyzoo.train.run import derive_seed
 
 
 @dataclass(frozen=True)

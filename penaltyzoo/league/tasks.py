@@ -21,9 +21,10 @@ from typing import Any
 
 import numpy as np
 
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent, build_agent
-from penaltyzoo.play.match import Match, trial_seed
+from penaltyzoo.play.match import Match
 
 
 @dataclass(frozen=True)

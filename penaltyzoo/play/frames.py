@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import KEEPER, KICKER
 from penaltyzoo.play.agent import Agent
-from penaltyzoo.play.match import trial_seed
 
 
 def play_frames(env, keeper: Agent, kicker: Agent, trials: int, seed: int

@@ -10,19 +10,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.play.agent import Agent
 from penaltyzoo.play.records import SCHEMA_VERSION
 
 __all__ = ["Match", "full_record", "trial_seed"]
-
-
-def trial_seed(run_seed: int, trial: int) -> int:
-    """The env seed of trial ``trial`` of a run: independent streams, reproducible one by one,
-    so a resumed run replays a trial exactly."""
-    return int(np.random.SeedSequence([int(run_seed), int(trial)]).generate_state(1)[0])
 
 
 class Match:

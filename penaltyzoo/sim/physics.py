@@ -28,8 +28,6 @@ from penaltyzoo.core.sides import side_of
 from penaltyzoo.sim.presets import Preset
 from penaltyzoo.sim.state import SimState
 
-OUTCOMES = ("goal", "save", "parried", "post", "wide", "stopped", "timeout")
-
 _POSTS = 0b1
 _MOVERS = 0b10
 # Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level

@@ -20,9 +20,9 @@ from typing import Any
 
 import gymnasium as gym
 
+from penaltyzoo.core.outcomes import MISSES
+from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.play import gym_views  # noqa: F401  (registers penaltyzoo/Keeper-v0)
-from penaltyzoo.analysis.tables import MISSES
-from penaltyzoo.train.run import derive_seed
 
 SB3_VARIANTS: dict[str, dict[str, Any]] = {
     # Every DQN argument at SB3's default (learning_starts=100, buffer 1e6, train_freq 4, ...).

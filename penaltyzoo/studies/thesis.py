@@ -86,9 +86,10 @@ def _derived_config(base: Path, out_dir: Path, suffix: str, env: dict, dqn: dict
 
 def oracle_limit(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str, Any]:
     """The oracle keeper's save rate against the thesis's kicker, with noise on and off."""
+    from penaltyzoo.core.seeds import trial_seed
     from penaltyzoo.envs.aec import raw_env
     from penaltyzoo.play.agent import build_agent
-    from penaltyzoo.play.match import Match, trial_seed
+    from penaltyzoo.play.match import Match
 
     out = {}
     for noise in (True, False):
@@ -106,9 +107,10 @@ def oracle_limit(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str
 def binned_ceiling(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str, Any]:
     """A hand-written policy on the thesis's 5 x 5 observation (dash toward the ball's angle
     bin): a lower bound on what that observation allows."""
+    from penaltyzoo.core.seeds import trial_seed
     from penaltyzoo.envs.aec import raw_env
     from penaltyzoo.play.agent import agent_context, build_agent
-    from penaltyzoo.play.match import Match, trial_seed
+    from penaltyzoo.play.match import Match
 
     env = raw_env(**{**env_kwargs, "keeper_observation": "thesis"})
     keeper = _AngleBinKeeper()

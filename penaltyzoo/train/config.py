@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from penaltyzoo.sim.physics import OUTCOMES
+from penaltyzoo.core.outcomes import OUTCOMES
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -21,29 +21,21 @@ import math
 import os
 import signal
 import time
-import zlib
 from collections import deque
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from penaltyzoo.core.provenance import provenance
+from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent, build_agent
-from penaltyzoo.play.match import Match, full_record, trial_seed
+from penaltyzoo.play.match import Match, full_record
 from penaltyzoo.play.records import RecordWriter, read_records, truncate_records
 from penaltyzoo.train.config import Config, config_to_dict, dump_toml
 from penaltyzoo.train.curriculum import PhaseProgress, Promoter
 
 STATE_VERSION = 1
 EVAL_PHASE = "eval"
-
-
-def derive_seed(seed: int, *keys: str | int) -> int:
-    """A seed for one part of a run (the keeper, phase 2's kicker...), independent of the rest."""
-    words = [int(seed)] + [k if isinstance(k, int) else zlib.crc32(str(k).encode()) for k in keys]
-    return int(np.random.SeedSequence(words).generate_state(1)[0])
 
 
 def default_run_dir(cfg: Config, seed: int, root: str | Path = "runs") -> Path:
