@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from penaltyzoo.core.seeds import trial_seed
+from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import KEEPER, raw_env
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.play.match import Match
@@ -52,7 +52,8 @@ def train(config: Path, seed: int, budget: int) -> dict:
     env = raw_env(**cfg.env)
     keeper = build_agent(cfg.keeper.spec, "keeper", env, seed, **cfg.keeper.args)
     kick = cfg.phases[0].kicker
-    match = Match(env, keeper, build_agent(kick.spec, "kicker", env, seed + 1, **kick.args))
+    match = Match(env, keeper, build_agent(kick.spec, "kicker", env, derive_seed(seed, "kicker"),
+                                           **kick.args))
     k = cfg.phases[0].promotion.k
     steps = streak = 0
     criterion = criterion_s = None

@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 from penaltyzoo.cli.common import print_summary
+from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.train.config import parse_config
 
 DEMO_CONFIG = {
@@ -57,8 +58,9 @@ def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = 
     state = json.loads((out / "run" / "state.json").read_text(encoding="utf-8"))
     keeper.load(out / "run" / "checkpoints" / state["keeper_ckpt"])
     keeper.train(False)
-    kicker = build_agent("spread", "kicker", env, seed + 7, angle_range=[-30, 30])
-    frames, shots = play_frames(env, keeper, kicker, 4, seed + 100)
+    kicker = build_agent("spread", "kicker", env, derive_seed(seed, "render", "kicker"),
+                         angle_range=[-30, 30])
+    frames, shots = play_frames(env, keeper, kicker, 4, derive_seed(seed, "render"))
     gif = save_frames(frames, out / "penalties.gif", fps=env.metadata["render_fps"])
     png = save_frames(frames, out / "penalties.png")
     print("\nrendered penalties:")

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.core.seeds import derive_seed
 
 DESCRIPTION = """Penalty shoot-outs between learning goalkeepers and kickers.
 
@@ -87,11 +88,12 @@ def _players(args: argparse.Namespace, render_mode: str | None = None):
             checkpoint = run_dir / "checkpoints" / state["keeper_ckpt"]
     env_kwargs.update(_kwargs(args.env, "--env"))
     env = raw_env(render_mode=render_mode, **env_kwargs)
-    keeper = build_agent(keeper_spec, "keeper", env, args.seed + 1, **keeper_args)
+    keeper = build_agent(keeper_spec, "keeper", env, derive_seed(args.seed, "keeper"),
+                         **keeper_args)
     if checkpoint is not None:
         keeper.load(checkpoint)
     keeper.train(False)
-    kicker = build_agent(args.kicker, "kicker", env, args.seed + 2,
+    kicker = build_agent(args.kicker, "kicker", env, derive_seed(args.seed, "kicker"),
                          **_kwargs(args.kicker_arg, "--kicker-arg"))
     return env, keeper, kicker
 

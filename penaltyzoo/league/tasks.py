@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from penaltyzoo.core.seeds import trial_seed
+from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.play.match import Match
@@ -127,7 +127,7 @@ def run_task(task: Task) -> TaskResult:
     for plan in task.matches:
         opponent = build(plan.opponent, other, env, frozen=True, seed=plan.seed)
         if not task.learn:
-            reseed(agent, plan.seed + 1)
+            reseed(agent, derive_seed(plan.seed, "agent"))
         keeper, kicker = (agent, opponent) if task.role == "keeper" else (opponent, agent)
         labels = ((task.agent.label, plan.opponent.label) if task.role == "keeper"
                   else (plan.opponent.label, task.agent.label))

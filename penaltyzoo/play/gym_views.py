@@ -14,6 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.play.agent import build_agent
 
@@ -33,7 +34,7 @@ class _View(gym.Env):
         self.game.close()
 
     def _opponent_seed(self, seed: int | None) -> int:
-        return 0 if seed is None else int(seed) + 1
+        return 0 if seed is None else derive_seed(int(seed), "opponent")
 
 
 class KeeperEnv(_View):

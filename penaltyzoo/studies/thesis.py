@@ -86,7 +86,7 @@ def _derived_config(base: Path, out_dir: Path, suffix: str, env: dict, dqn: dict
 
 def oracle_limit(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str, Any]:
     """The oracle keeper's save rate against the thesis's kicker, with noise on and off."""
-    from penaltyzoo.core.seeds import trial_seed
+    from penaltyzoo.core.seeds import derive_seed, trial_seed
     from penaltyzoo.envs.aec import raw_env
     from penaltyzoo.play.agent import build_agent
     from penaltyzoo.play.match import Match
@@ -95,7 +95,8 @@ def oracle_limit(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str
     for noise in (True, False):
         env = raw_env(**{**env_kwargs, "noise": noise})
         match = Match(env, build_agent("oracle", "keeper", env, seed),
-                      build_agent("spread", "kicker", env, seed + 1, angle_range=[-30, 30]))
+                      build_agent("spread", "kicker", env, derive_seed(seed, "kicker"),
+                                  angle_range=[-30, 30]))
         saves = sum(match.play(trial_seed(seed, t), learn=False)["outcome"] == "save"
                     for t in range(trials))
         lo, hi = wilson_interval(saves, trials)
@@ -107,7 +108,7 @@ def oracle_limit(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str
 def binned_ceiling(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[str, Any]:
     """A hand-written policy on the thesis's 5 x 5 observation (dash toward the ball's angle
     bin): a lower bound on what that observation allows."""
-    from penaltyzoo.core.seeds import trial_seed
+    from penaltyzoo.core.seeds import derive_seed, trial_seed
     from penaltyzoo.envs.aec import raw_env
     from penaltyzoo.play.agent import agent_context, build_agent
     from penaltyzoo.play.match import Match
@@ -115,7 +116,7 @@ def binned_ceiling(env_kwargs: dict[str, Any], trials: int, seed: int) -> dict[s
     env = raw_env(**{**env_kwargs, "keeper_observation": "thesis"})
     keeper = _AngleBinKeeper()
     keeper.setup(agent_context(env, "keeper", seed))
-    match = Match(env, keeper, build_agent("spread", "kicker", env, seed + 1))
+    match = Match(env, keeper, build_agent("spread", "kicker", env, derive_seed(seed, "kicker")))
     saves = sum(match.play(trial_seed(seed, t), learn=False)["outcome"] == "save"
                 for t in range(trials))
     lo, hi = wilson_interval(saves, trials)
