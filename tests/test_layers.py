@@ -8,7 +8,8 @@ A module may import its own layer and the layers below it; ``analysis`` may impo
 ``core``, and ``core`` nothing of the package.  The built-in players in ``agents/`` import the
 package (up to ``play``), never the reverse.  No import cycles, no import of another module's
 private names, and no function-local import of a package module (the graph stays visible at
-the top of every file).
+the top of every file).  Small modules with one concept each: no file over 400 lines, no
+function over 60 (``ruff``'s C901 keeps each under complexity 12).
 """
 
 from __future__ import annotations
@@ -170,3 +171,23 @@ def test_no_import_cycle():
 ])
 def test_the_rules_themselves(src, dst, ok):
     assert _allowed(src, dst) is ok
+
+
+MAX_FILE_LINES, MAX_FUNCTION_LINES = 400, 60
+
+
+def test_no_file_is_over_400_lines():
+    big = [f"{path.relative_to(ROOT)}: {n} lines" for path in MODULES.values()
+           if (n := path.read_text(encoding="utf-8").count("\n")) > MAX_FILE_LINES]
+    assert not big, "\n".join(big)
+
+
+def test_no_function_is_over_60_lines():
+    long = []
+    for path in MODULES.values():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                n = node.end_lineno - node.lineno + 1
+                if n > MAX_FUNCTION_LINES:
+                    long.append(f"{path.relative_to(ROOT)}:{node.lineno}: {node.name} {n} lines")
+    assert not long, "\n".join(long)
