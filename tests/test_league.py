@@ -18,8 +18,9 @@ from penaltyzoo.league.backends import LocalBackend, SerialBackend, make_backend
 from penaltyzoo.league.config import load_league_config, parse_league_config
 from penaltyzoo.league.coordinator import League
 from penaltyzoo.league.matchmaking import WinRates, choose_opponents, pfsp_weights
+from penaltyzoo.league.metrics import league_game, league_payoff
 from penaltyzoo.league.ratings import Ratings
-from penaltyzoo.league.report import league_game, league_payoff, write_league_report
+from penaltyzoo.league.report import write_league_report
 from penaltyzoo.play.records import JOURNAL, read_records, records_dir
 
 TINY_DQN = {"hidden": [8], "lr": 0.001, "warmup_steps": 50, "buffer_size": 500,

@@ -11,15 +11,10 @@ import pandas as pd
 import pytest
 
 from penaltyzoo.analysis import tables as analysis
+from penaltyzoo.analysis.figures import payoff_heatmap
 from penaltyzoo.analysis.gametheory import payoff_matrix
-from penaltyzoo.analysis.report import (
-    DEFAULT_GOAL_WIDTH,
-    RunData,
-    goal_width_of,
-    payoff_heatmap,
-    present,
-    write_report,
-)
+from penaltyzoo.analysis.report import DEFAULT_GOAL_WIDTH, RunData, goal_width_of, write_report
+from penaltyzoo.analysis.report_kit import present
 
 try:  # tests/ may or may not become a package
     from tests.synthetic import empty_records, make_records

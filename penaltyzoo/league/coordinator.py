@@ -279,7 +279,7 @@ class League:
     # ------------------------------------------------------------------ the run
     def run(self) -> dict[str, Any]:
         """Play the league to its end (or to an interruption); returns the summary."""
-        from penaltyzoo.league.report import summarise
+        from penaltyzoo.league.metrics import summarise
 
         state = self._prepare_dir()
         summary_path = self.dir / "summary.json"
@@ -503,7 +503,7 @@ class League:
                     dynamic_ncols=True, leave=True)
 
     def _tick(self, bar) -> None:
-        from penaltyzoo.league.report import live_metrics
+        from penaltyzoo.league.metrics import live_metrics
 
         metrics = live_metrics(self.entries, self.state["payoff"], self.cfg)
         if bar is not None:
@@ -516,7 +516,7 @@ class League:
         g = self.state["generation"]
         if self.echo is not None and (g % self.cfg.run.summary_every == 0
                                       or self.state["stage"] == "done"):
-            from penaltyzoo.league.report import summary_text
+            from penaltyzoo.league.metrics import summary_text
 
             text = summary_text(self, metrics)
             if bar is not None:

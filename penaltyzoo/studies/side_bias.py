@@ -194,9 +194,9 @@ def _md_table(df: pd.DataFrame) -> str:
 
 
 def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
-    from penaltyzoo.analysis.report import _pyplot, _save
+    from penaltyzoo.analysis.figures import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     names = list(dict.fromkeys(df["variant"]))
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, name in enumerate(names):
@@ -209,19 +209,19 @@ def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
     ax.set_xticks(range(len(names)), names, rotation=20, ha="right", fontsize=8)
     ax.set_ylabel("bias index: save rate left - right")
     ax.set_title("side bias per seed (red: significant at 0.05)", fontsize=10)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _figure_dead(df: pd.DataFrame, path: Path) -> Path:
-    from penaltyzoo.analysis.report import _pyplot, _save
+    from penaltyzoo.analysis.figures import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.scatter(df["dead_units_last"], df["bias"].abs(), s=14)
     ax.set_xlabel("dead units in the last hidden layer")
     ax.set_ylabel("|bias index|")
     ax.set_title("dead units and one-sidedness, all runs", fontsize=10)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _one_sided(g: pd.DataFrame) -> int:

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.report import _pyplot, _save, plot_goals_along_line
+from penaltyzoo.analysis.figures import plot_goals_along_line, pyplot, save_figure
 from penaltyzoo.play.records import read_records
 
 
@@ -25,7 +25,7 @@ def _load(runs: Path, name: str, seed: int) -> pd.DataFrame | None:
 
 def fig9_rewards(path: Path, runs: Path, seed: int) -> Path:
     """Reward per trial of a typical shaped run, faithful and beyond (the thesis's Figure 9)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5))
     for ax, name in zip(axes, ["thesis-shaped", "beyond-shaped"], strict=True):
         df = _load(runs, name, seed)
@@ -39,12 +39,12 @@ def fig9_rewards(path: Path, runs: Path, seed: int) -> Path:
         ax.set_ylabel("keeper reward per trial")
         ax.legend(loc="lower right", fontsize=8)
     axes[-1].set_xlabel("trial")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig11_trials(path: Path, aggs: dict[str, Any], thesis: dict[str, Any]) -> Path:
     """Mean trials per phase (passed runs) for both agents, beside the thesis's (Figure 11)."""
-    plt = _pyplot()
+    plt = pyplot()
     groups = [("intermediate reward", ["full"], "thesis-shaped", "beyond-shaped",
                [thesis["shaped"]["trials"]]),
               ("curriculum, no intermediate reward", ["phase 1", "phase 2", "phase 3", "phase 4"],
@@ -69,12 +69,12 @@ def fig11_trials(path: Path, aggs: dict[str, Any], thesis: dict[str, Any]) -> Pa
         ax.set_title(title, fontsize=10)
         ax.set_ylabel("mean trials to criterion")
     axes[1].legend(fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig12_captures(path: Path, runs: Path, seed: int) -> Path:
     """Cumulative captures over the curriculum's trials, phases marked (Figure 12)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for ax, name in zip(axes, ["thesis-sparse-curriculum", "beyond-sparse-curriculum"],
                         strict=True):
@@ -90,7 +90,7 @@ def fig12_captures(path: Path, runs: Path, seed: int) -> Path:
         ax.set_title(f"{name}, seed {seed}", fontsize=10)
         ax.set_xlabel("trial")
         ax.set_ylabel("captures so far")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig10_goals(path: Path, runs: Path, seeds: Sequence[int], goal_width: float) -> Path:

@@ -1,0 +1,172 @@
+"""The report kit: what every report of the package is made of.
+
+A report is built once as a list of :class:`Block` (headings, paragraphs, lists, tables,
+images) and rendered twice, to Markdown and to self-contained HTML, so the two files always
+say the same thing.  The formatting helpers give every report one way to write a percentage,
+an interval and a p-value, and one marker for a missing value (an empty cell).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class Block:
+    """One piece of a report."""
+
+    kind: str  # h1 | h2 | h3 | p | list | table | img
+    text: str = ""
+    items: tuple[str, ...] = ()
+    table: pd.DataFrame | None = None
+
+
+def heading(level: int, text: str) -> Block:
+    return Block(f"h{level}", text)
+
+
+def paragraph(text: str) -> Block:
+    return Block("p", text)
+
+
+def table(df: pd.DataFrame) -> Block:
+    return Block("table", table=df)
+
+
+def bullets(items: Sequence[str]) -> Block:
+    return Block("list", items=tuple(items))
+
+
+def image(filename: str, caption: str) -> Block:
+    return Block("img", text=caption, items=(filename,))
+
+
+def _md_cell(value: Any) -> str:
+    return "" if missing(value) else str(value).replace("|", "\\|").replace("\n", " ")
+
+
+def _md_table(df: pd.DataFrame) -> str:
+    if df.empty:
+        return "_(no rows)_"
+    head = "| " + " | ".join(_md_cell(c) for c in df.columns) + " |"
+    rule = "|" + "|".join("---" for _ in df.columns) + "|"
+    rows = ["| " + " | ".join(_md_cell(v) for v in row) + " |" for row in df.itertuples(False)]
+    return "\n".join([head, rule, *rows])
+
+
+def render_markdown(blocks: Sequence[Block]) -> str:
+    """Markdown text of the blocks."""
+    out = []
+    for b in blocks:
+        if b.kind.startswith("h"):
+            out.append("#" * int(b.kind[1]) + " " + b.text)
+        elif b.kind == "p":
+            out.append(b.text)
+        elif b.kind == "list":
+            out.append("\n".join(f"- {item}" for item in b.items))
+        elif b.kind == "table":
+            out.append(_md_table(b.table))
+        elif b.kind == "img":
+            out.append(f"![{b.text}]({b.items[0]})\n\n_{b.text}_")
+    return "\n\n".join(out) + "\n"
+
+
+def _inline_html(text: str) -> str:
+    # The only inline Markdown the report writes: `code` and **bold**.
+    escaped = html.escape(text, quote=False)
+    escaped = re.sub(r"`([^`]+)`", r"<code>\1</code>", escaped)
+    return re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", escaped)
+
+
+_CSS = """body{font-family:sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;color:#222}
+table{border-collapse:collapse;margin:0.5rem 0 1.5rem;font-size:0.85rem}
+th,td{border:1px solid #ccc;padding:0.2rem 0.5rem;text-align:right}
+th{background:#f2f2f2}figure{margin:1rem 0}img{max-width:100%}
+figcaption{font-style:italic;font-size:0.9rem}code{background:#f4f4f4;padding:0 0.2rem}"""
+
+
+def render_html(blocks: Sequence[Block], title: str) -> str:
+    """Self-contained HTML of the blocks (inline CSS; images are files beside the page)."""
+    body = []
+    for b in blocks:
+        if b.kind.startswith("h"):
+            body.append(f"<{b.kind}>{_inline_html(b.text)}</{b.kind}>")
+        elif b.kind == "p":
+            body.append(f"<p>{_inline_html(b.text)}</p>")
+        elif b.kind == "list":
+            items = "".join(f"<li>{_inline_html(i)}</li>" for i in b.items)
+            body.append(f"<ul>{items}</ul>")
+        elif b.kind == "table":
+            if b.table.empty:
+                body.append("<p><em>(no rows)</em></p>")
+            else:
+                body.append(b.table.to_html(index=False, border=0, na_rep="", escape=True))
+        elif b.kind == "img":
+            src, cap = html.escape(b.items[0]), html.escape(b.text)
+            body.append(f'<figure><img src="{src}" alt="{cap}">'
+                        f"<figcaption>{cap}</figcaption></figure>")
+    return (
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        f"<title>{html.escape(title)}</title>\n<style>\n{_CSS}\n</style>\n</head>\n<body>\n"
+        + "\n".join(body)
+        + "\n</body>\n</html>\n"
+    )
+
+
+# --------------------------------------------------------------------------- formatting
+
+
+def missing(value: Any) -> bool:
+    if value is None or value is pd.NA:
+        return True
+    return isinstance(value, float) and math.isnan(value)
+
+
+def pct(x: float) -> str:
+    return "" if missing(x) else f"{100 * x:.1f}%"
+
+
+def interval(x: float, low: float, high: float, unit: str) -> str:
+    if missing(x):
+        return ""
+    scale = 100.0
+    return f"{scale * x:.1f}{unit} [{scale * low:.1f}, {scale * high:.1f}]"
+
+
+def p_text(p: float) -> str:
+    if missing(p):
+        return ""
+    return "<0.0001" if p < 1e-4 else f"{p:.2g}"
+
+
+def present(df: pd.DataFrame, ci: str = "95% CI") -> pd.DataFrame:
+    """A table formatted for reading: each ``x``/``x_low``/``x_high`` triple becomes one
+    ``x [ci]`` column ("81.2% [77.0, 85.0]"; ``bias`` in percentage points), shares and rates
+    become percentages, p-values get two significant digits."""
+    out = pd.DataFrame(index=df.index)
+    skip: set[str] = set()
+    for c in df.columns:
+        if c in skip:
+            continue
+        low, high = f"{c}_low", f"{c}_high"
+        if low in df.columns and high in df.columns and c not in ("band", "angle_bin"):
+            unit = " pp" if c == "bias" else "%"
+            out[f"{c} [{ci}]"] = [interval(x, lo, hi, unit)
+                                  for x, lo, hi in zip(df[c], df[low], df[high], strict=True)]
+            skip |= {low, high}
+        elif c in ("p_value", "p_adjusted"):
+            out[c] = [p_text(p) for p in df[c]]
+        elif c.startswith("share") or c.endswith("_rate") or c == "share":
+            out[c] = [pct(x) for x in df[c]]
+        elif pd.api.types.is_float_dtype(df[c]):
+            out[c] = ["" if missing(x) else f"{x:.3g}" for x in df[c]]
+        else:
+            out[c] = ["" if missing(x) else str(x) for x in df[c]]
+    return out.reset_index(drop=True)
