@@ -21,30 +21,28 @@ are declared there too, which is how this package finds them without importing t
 
 from __future__ import annotations
 
-import importlib
 import inspect
 import json
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.core.registry import Registry
 from penaltyzoo.envs.actions import Action, mirror_permutation
 from penaltyzoo.envs.observations import SignedPermutation
 
 __all__ = [
     "REQUIRED_METHODS", "ROLES", "Agent", "AgentContext", "BaseAgent", "agent_context",
     "atomic_write_text", "build_agent", "corrupt_checkpoint", "make_agent", "read_json_checkpoint",
-    "register", "registered_names", "resolve",
+    "agent_registry", "register", "registered_names", "resolve",
 ]
 
 ROLES = ("keeper", "kicker")
-_GROUPS = {"keeper": "penaltyzoo.keepers", "kicker": "penaltyzoo.kickers"}
 REQUIRED_METHODS = ("act", "learn", "end_trial", "setup", "train", "save", "load")
 
 
@@ -178,13 +176,32 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 # --------------------------------------------------------------------------- the registry
 
-_registered: dict[str, dict[str, Callable[..., Any]]] = {"keeper": {}, "kicker": {}}
+
+def _factory(role: str) -> Callable[[str, object], Callable[..., Any]]:
+    def check(name: str, obj: object) -> Callable[..., Any]:
+        if not callable(obj):
+            raise ValueError(f"{role} {name!r} is a {type(obj).__name__}, not a class")
+        return obj  # type: ignore[return-value]
+
+    return check
+
+
+_REGISTRIES: dict[str, Registry[Callable[..., Any]]] = {
+    role: Registry(role, f"penaltyzoo.{role}s", check=_factory(role), allow_module_path=True,
+                   listing=f"registered {role}s")
+    for role in ROLES
+}
+
+
+def agent_registry(role: str) -> Registry[Callable[..., Any]]:
+    """The registry of ``role``'s players (entry-point group ``penaltyzoo.<role>s``)."""
+    _check_role(role)
+    return _REGISTRIES[role]
 
 
 def register(role: str, name: str, factory: Callable[..., Any]) -> None:
     """Register ``factory`` (usually a class) under a short ``name`` for ``role``."""
-    _check_role(role)
-    _registered[role][name] = factory
+    agent_registry(role).register(name, factory, replace=True)
 
 
 def _check_role(role: str) -> None:
@@ -192,44 +209,17 @@ def _check_role(role: str) -> None:
         raise ValueError(f"role must be one of {list(ROLES)}, got {role!r}")
 
 
-def _entry_points(role: str) -> dict[str, Any]:
-    return {ep.name: ep for ep in entry_points(group=_GROUPS[role])}
-
-
 def registered_names(role: str) -> list[str]:
     """Every short name a spec may use for ``role``."""
-    _check_role(role)
-    return sorted(set(_entry_points(role)) | set(_registered[role]))
+    return agent_registry(role).names()
 
 
 def resolve(spec: str, role: str) -> Callable[..., Any]:
     """The factory a spec names, or a ``ValueError`` that lists the valid names."""
-    _check_role(role)
+    registry = agent_registry(role)
     if not isinstance(spec, str) or not spec:
         raise ValueError(f"{role} spec must be a non-empty string, got {spec!r}")
-    if spec in _registered[role]:
-        return _registered[role][spec]
-    eps = _entry_points(role)
-    if spec in eps:
-        return eps[spec].load()
-    if ":" in spec:
-        module_name, _, attr = spec.partition(":")
-        try:
-            module = importlib.import_module(module_name)
-        except ImportError as err:
-            raise ValueError(
-                f"{role} spec {spec!r}: cannot import module {module_name!r} ({err})"
-            ) from err
-        try:
-            return getattr(module, attr)
-        except AttributeError:
-            raise ValueError(
-                f"{role} spec {spec!r}: module {module_name!r} has no attribute {attr!r}"
-            ) from None
-    raise ValueError(
-        f"unknown {role} {spec!r}; registered {role}s: {', '.join(registered_names(role))}; "
-        "or give 'module:Class'"
-    )
+    return registry.get(spec)
 
 
 def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:

@@ -1,0 +1,107 @@
+"""The one registration pattern of every extension point: presets, observation encoders, action
+sets, reward schemes, scenarios, keepers and kickers.
+
+A :class:`Registry` maps short names to objects from three sources, looked up in this order:
+names registered in this process (:meth:`Registry.register`), the built-in ones, and the
+entry points of its group, so that an installed plug-in package adds an observation encoder or a
+reward exactly as it adds a kicker::
+
+    [project.entry-points."penaltyzoo.observations"]
+    my-view = "my_package.views:MyView"
+
+A registry may also accept ``module:attribute`` for objects not registered at all (the agent
+registries do: ``my_kickers:OpenCorner``).  Every object is checked by the registry's
+``check`` before it is returned, so a wrong plug-in fails with a message naming it, not later.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Iterator, Mapping
+from importlib.metadata import EntryPoint, entry_points
+from typing import Generic, TypeVar
+
+T = TypeVar("T")
+
+
+class Registry(Generic[T]):
+    """Named objects of one kind (``kind`` is how errors call them, e.g. "keeper_observation")."""
+
+    def __init__(self, kind: str, group: str, builtins: Mapping[str, T] | None = None,
+                 check: Callable[[str, object], T] | None = None,
+                 allow_module_path: bool = False, listing: str = "valid") -> None:
+        self.kind = kind
+        self.listing = listing          # how the error introduces the valid names
+        self.group = group
+        self._builtins: dict[str, T] = dict(builtins or {})
+        self._registered: dict[str, T] = {}
+        self._check = check
+        self.allow_module_path = allow_module_path
+
+    # ------------------------------------------------------------------ adding
+    def register(self, name: str, obj: T, *, replace: bool = False) -> T:
+        """Make ``obj`` available as ``name`` in this process (for the rest of its life)."""
+        if not isinstance(name, str) or not name or ":" in name:
+            raise ValueError(f"a {self.kind} name must be a non-empty string without ':', "
+                             f"got {name!r}")
+        if not replace and name in self._registered:
+            raise ValueError(f"{self.kind} {name!r} is already registered; pass replace=True")
+        self._registered[name] = self._checked(name, obj)
+        return obj
+
+    def unregister(self, name: str) -> None:
+        self._registered.pop(name, None)
+
+    # ------------------------------------------------------------------ reading
+    def _entry_points(self) -> dict[str, EntryPoint]:
+        return {ep.name: ep for ep in entry_points(group=self.group)}
+
+    def names(self) -> list[str]:
+        """Every name this registry answers to, sorted."""
+        return sorted(set(self._registered) | set(self._builtins) | set(self._entry_points()))
+
+    def __contains__(self, name: object) -> bool:
+        return isinstance(name, str) and name in self.names()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names())
+
+    def get(self, name: str) -> T:
+        """The object ``name`` names, or a ``ValueError`` that lists the valid names."""
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"{self.kind} must be a non-empty string, got {name!r}")
+        if name in self._registered:
+            return self._registered[name]
+        if name in self._builtins:
+            return self._builtins[name]
+        eps = self._entry_points()
+        if name in eps:
+            return self._checked(name, self._load_entry_point(name, eps[name]))
+        if self.allow_module_path and ":" in name:
+            return self._checked(name, self._load_module_path(name))
+        hint = "; or give 'module:Class'" if self.allow_module_path else ""
+        raise ValueError(f"unknown {self.kind} {name!r}; {self.listing}: "
+                         f"{', '.join(self.names())}{hint}")
+
+    def _load_entry_point(self, name: str, ep: EntryPoint) -> object:
+        try:
+            return ep.load()
+        except Exception as err:   # a broken plug-in: say which one
+            raise ValueError(f"{self.kind} {name!r}: its entry point {ep.value!r} (group "
+                             f"{self.group}) cannot be loaded: {err}") from err
+
+    def _load_module_path(self, spec: str) -> object:
+        module_name, _, attr = spec.partition(":")
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as err:
+            raise ValueError(f"{self.kind} {spec!r}: cannot import module {module_name!r} "
+                             f"({err})") from err
+        try:
+            return getattr(module, attr)
+        except AttributeError:
+            raise ValueError(f"{self.kind} {spec!r}: module {module_name!r} has no attribute "
+                             f"{attr!r}") from None
+
+    def _checked(self, name: str, obj: object) -> T:
+        return self._check(name, obj) if self._check is not None else obj  # type: ignore[return-value]
