@@ -8,8 +8,12 @@ the space.
 
 pymunk has no continuous collision detection and a ball at the 3 m/cycle cap moves 35 ball radii
 a cycle, so the ball is never left to pymunk's contact solver: each cycle its path is swept
-against the posts with ``Space.segment_query_first`` and against the keeper's capture circle by
-solving the relative motion of the two centres exactly.  The earliest event in the cycle wins.
+against the posts with ``Space.segment_query``, as rcssserver sweeps it.  The referee reads the
+cycle by the preset's ``capture_rule`` (:mod:`penaltyzoo.referee`): ``end_of_cycle``, HFO's, on
+the positions at the end of the cycle; or ``swept``, where the ball's path is also swept against
+the keeper's capture circle (the relative motion of the two centres, solved exactly) and the goal
+line, and the earliest event in the cycle wins.  The kick is :mod:`penaltyzoo.kick`'s, the
+goalie's catch :mod:`penaltyzoo.catch`'s.
 
 Outcomes follow HFO's referee and the RoboCup rule that a miss, a stopped ball or a ball that never
 arrives counts for the keeper.  Nothing in this module knows about learning.
@@ -24,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 
+from . import catch, kick, referee
 from .presets import Preset
 from .sides import side_of
 from .state import SimState
@@ -156,6 +161,7 @@ class Simulator:
         self._mouth_x = p.post_radius + p.player_radius
         self._back_x = -p.goal_depth + p.player_radius
         self._half_width = p.field_width / 2
+        self._end_of_cycle = p.capture_rule == "end_of_cycle"
         self.rng = None
         self.reset(np.random.default_rng(0))
 
@@ -172,8 +178,9 @@ class Simulator:
         self.kx, self.ky = 0.0, float(keeper_y)
         self.ball_body.position = (self.bx, self.by)
         self.keeper_body.position = (self.kx, self.ky)
-        self.kicker_body.position = (
-            p.penalty_distance + p.ball_radius + p.player_radius + p.kicker_gap, 0.0)
+        bearing = math.radians(p.kicker_bearing)      # the kicker faces the goal (-x)
+        self.kicker_body.position = (p.penalty_distance + p.kicker_distance * math.cos(bearing),
+                                     p.kicker_distance * math.sin(bearing))
         self.ball_vel = (0.0, 0.0)
         self.keeper_vel = (0.0, 0.0)
         self.shot: tuple[float, float] | None = None   # (angle_deg, power)
@@ -183,11 +190,28 @@ class Simulator:
         self.touched = False
         self.hit_post = False
         self.inside_capture = False
+        self.catch_allowed_cycle = 0      # rcssserver's catch ban: no catch before this cycle
         self.outcome: str | None = None
         self.crossing_y = math.nan
         self._last_dir = (-1.0, 0.0)
         self._post_normal = (1.0, 0.0)
         self.trail: list[tuple[float, float]] = [(self.bx, self.by)]
+
+    def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        """Put the ball at ``(x, y)`` moving ``(vx, vy)`` m/cycle, as rcssserver's trainer moves
+        it (no speed cap: the server caps a speed only in a cycle with an acceleration).  For
+        replaying reference measurements and staged situations; the kick's geometry stays the
+        preset's."""
+        self.bx, self.by = float(x), float(y)
+        self.ball_body.position = (self.bx, self.by)
+        self.ball_vel = (float(vx), float(vy))
+        self.trail = [(self.bx, self.by)]
+
+    def place_keeper(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        """Put the keeper at ``(x, y)`` moving ``(vx, vy)`` m/cycle (the trainer's move)."""
+        self.kx, self.ky = float(x), float(y)
+        self.keeper_body.position = (self.kx, self.ky)
+        self.keeper_vel = (float(vx), float(vy))
 
     @property
     def ball_pos(self) -> tuple[float, float]:
@@ -215,40 +239,25 @@ class Simulator:
         self.kick_cycle = self.cycle if at_cycle is None else max(at_cycle, self.cycle)
 
     def _kick_accel(self) -> tuple[float, float]:
-        p = self.preset
         angle_deg, power = self.shot
-        accel = p.kick_speed(power)
-        th = math.radians(angle_deg)
-        ax, ay = -accel * math.cos(th), accel * math.sin(th)
-        if self.noise.kick and power > 0:
-            pos_rate = 0.5 + 0.25 * p.kicker_gap / p.kickable_margin
-            speed = math.hypot(*self.ball_vel)
-            speed_rate = 0.5 + 0.5 * speed / (p.ball_speed_max * p.ball_decay)
-            nx, ny = self.uniform.polar(p.kick_rand * power / p.max_power
-                                        * (pos_rate + speed_rate))
-            ax, ay = ax + nx, ay + ny
-        norm = math.hypot(ax, ay)
-        if norm > p.ball_accel_max:
-            ax, ay = ax * p.ball_accel_max / norm, ay * p.ball_accel_max / norm
-        return ax, ay
+        polar = self.uniform.polar if self.noise.kick else None
+        return kick.kick_accel(self.preset, angle_deg, power, self.ball_vel, polar)
 
     @functools.lru_cache(maxsize=64)  # noqa: B019  (a handful of actions, one simulator)
     def dash_accel(self, power: float, direction_deg: float) -> tuple[float, float]:
         """The acceleration a dash gives, relative to a body facing +x (the kicker)."""
-        p = self.preset
-        if power == 0.0:
-            return 0.0, 0.0
-        mag = p.effort * power * p.dash_power_rate * p.dash_rate(direction_deg)
-        mag = max(-p.player_accel_max, min(p.player_accel_max, mag))
-        th = math.radians(direction_deg)
-        return mag * math.cos(th), mag * math.sin(th)
+        return self.preset.dash_accel(power, direction_deg)
 
     def _accelerate(self, vel, accel, speed_max, rand, noisy):
-        vx, vy = vel[0] + accel[0], vel[1] + accel[1]
-        speed = math.hypot(vx, vy)
-        if speed > speed_max:
-            vx, vy = vx * speed_max / speed, vy * speed_max / speed
-            speed = speed_max
+        vx, vy = vel
+        if accel[0] != 0.0 or accel[1] != 0.0:     # the server caps only an accelerated speed
+            vx, vy = vx + accel[0], vy + accel[1]
+            speed = math.hypot(vx, vy)
+            if speed > speed_max:
+                vx, vy = vx * speed_max / speed, vy * speed_max / speed
+                speed = speed_max
+        else:
+            speed = math.hypot(vx, vy) if noisy else 0.0
         if noisy and speed > 0.0:
             nx, ny = self.uniform.polar(rand * speed)
             vx, vy = vx + nx, vy + ny
@@ -276,20 +285,30 @@ class Simulator:
 
         t_end, event = 1.0, None
         if bv[0] != 0.0 or bv[1] != 0.0:
-            t_end, event = self._sweep(bv, kv)
+            t_end, event = self._post_sweep(bv) if self._end_of_cycle else self._sweep(bv, kv)
         # kinematic bodies: pymunk moves each by velocity * dt, which is one cycle's displacement
         dt = self.dt
         _set_velocity(self.ball_body, (bv[0] * t_end / dt, bv[1] * t_end / dt))
         _set_velocity(self.keeper_body, (kv[0] / dt, kv[1] / dt))
         self.space.step(dt)
+        px, py = self.bx, self.by
         self.bx, self.by = self.ball_body.position
         self.kx, self.ky = self.keeper_body.position
         self.cycle += 1
         self.trail.append((self.bx, self.by))
         self.ball_vel = self._post_event_velocity(event, bv)
         self.keeper_vel = (kv[0] * p.player_decay, kv[1] * p.player_decay)
-        self._referee(event)
+        if self._end_of_cycle:
+            referee.judge_end_of_cycle(self, px, py)
+        else:
+            referee.judge_swept(self, event)
         return self.outcome is not None
+
+    def step_catch(self, direction_deg: float = math.nan) -> bool:
+        """Advance one cycle with the keeper's command a catch ``direction_deg`` off its body
+        (NaN: at the ball), as :func:`penaltyzoo.catch.step_catch` has it; returns True when the
+        trial has ended (a catch that takes the ball ends it, a save)."""
+        return catch.step_catch(self, direction_deg)
 
     def _confine_keeper(self, kv: tuple[float, float]) -> tuple[float, float]:
         """The posts stop a keeper that stands in its goal mouth; the field edges stop it too."""
@@ -319,17 +338,8 @@ class Simulator:
             t = _first_contact(rx, ry, bv[0] - kv[0], bv[1] - kv[1], R)
             if t is not None:
                 t_end, event = t, "capture"
+        t_end, event = self._post_sweep(bv, t_end, event)
         x1, y1 = bx + bv[0], by + bv[1]
-        # posts: a swept circle against the static post shapes, once the ball is near the line
-        if min(bx, x1) <= p.ball_radius + p.post_radius:
-            # only a hit the ball moves into counts: a ball that left a post last cycle starts
-            # touching it (alpha 0) and would otherwise stick there
-            for hit in self.space.segment_query((bx, by), (x1, y1), p.ball_radius,
-                                                self._post_filter):
-                nx, ny = hit.normal
-                if hit.alpha < t_end and bv[0] * nx + bv[1] * ny < 0.0:
-                    t_end, event = hit.alpha, "post"
-                    self._post_normal = (nx, ny)
         # goal line: the ball's centre crossing x = 0
         if bx > 0.0 >= x1:
             t = bx / (bx - x1)
@@ -341,6 +351,23 @@ class Simulator:
         if event == "capture" and p.catch_probability < 1.0 and (
                 self.uniform() >= p.catch_probability):
             event = "parry"
+        return t_end, event
+
+    def _post_sweep(self, bv, t_end=1.0, event=None):
+        """A post hit earlier than ``t_end`` in this cycle: a swept circle against the static
+        post shapes, once the ball is near the line (rcssserver too sweeps the posts)."""
+        p = self.preset
+        bx, by = self.bx, self.by
+        x1, y1 = bx + bv[0], by + bv[1]
+        if min(bx, x1) <= p.ball_radius + p.post_radius:
+            # only a hit the ball moves into counts: a ball that left a post last cycle starts
+            # touching it (alpha 0) and would otherwise stick there
+            for hit in self.space.segment_query((bx, by), (x1, y1), p.ball_radius,
+                                                self._post_filter):
+                nx, ny = hit.normal
+                if hit.alpha < t_end and bv[0] * nx + bv[1] * ny < 0.0:
+                    t_end, event = hit.alpha, "post"
+                    self._post_normal = (nx, ny)
         return t_end, event
 
     def _post_event_velocity(self, event, bv):
@@ -366,32 +393,6 @@ class Simulator:
         if vx != 0.0 or vy != 0.0:
             self._last_dir = (vx, vy)
         return (vx * p.ball_decay, vy * p.ball_decay)
-
-    def _referee(self, event) -> None:
-        p = self.preset
-        bx, by = self.bx, self.by
-        if event == "line":
-            self.crossing_y = by
-            self.outcome = "goal" if abs(by) <= p.goal_limit else self._not_goal("wide")
-        elif event == "capture":
-            # a catch after an earlier parry is still a save: the keeper ends holding the ball
-            self.outcome = "save"
-            self.touched = True
-            self.crossing_y = self._extrapolate()
-        elif event == "out" or not (-p.goal_depth <= bx <= p.field_length
-                                    and abs(by) <= self._half_width):
-            self.outcome = self._not_goal("wide")
-            self.crossing_y = self._extrapolate()
-        elif not self.kicked:
-            if self.cycle >= p.max_trial_cycles:
-                self.outcome = "timeout"
-        elif math.hypot(*self.ball_vel) < p.stop_speed:
-            self.outcome = self._not_goal("stopped")
-            self.crossing_y = self._extrapolate()
-        elif (self.cycle - self.kick_cycle >= p.ball_timeout_cycles
-              or self.cycle >= p.max_trial_cycles):
-            self.outcome = self._not_goal("timeout")
-            self.crossing_y = self._extrapolate()
 
     def _not_goal(self, default: str) -> str:
         """A ball that did not go in: touched by the keeper first, then off a post."""

@@ -1,10 +1,11 @@
 """Presets: the named sets of numbers a simulator runs with.
 
-``hfo`` is the simulator of the thesis (HFO on rcssserver 15); every value and its source is in
-``shared/reference/hfo-physics.md``.  ``spl`` puts the same rules at the scale of the RoboCup
-Standard Platform League's NAO robots; where no official figure exists the value is a documented
-estimate.  Units: metres and cycles (one cycle = ``cycle_seconds``), as rcssserver speaks.
-A config overrides a preset field by field with :func:`make_preset`.
+``hfo`` is the simulator of the thesis: HFO on its rcssserver fork 15.2.2, with HFO's referee.
+Every value, the server parameter or HFO rule it comes from, and the measurements of the real
+server that check it are in ``docs/physics.md``.  ``spl`` puts the same rules at the scale of the
+RoboCup Standard Platform League's NAO robots; where no official figure exists the value is a
+documented estimate.  Units: metres and cycles (one cycle = ``cycle_seconds``), as rcssserver
+speaks.  A config overrides a preset field by field with :func:`make_preset`.
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
+
+from . import kick
+from .referee import CAPTURE_RULES
 
 
 @dataclass(frozen=True)
@@ -29,7 +33,9 @@ class Preset:
     field_width: float
     ball_radius: float
     player_radius: float
-    kicker_gap: float          # gap between kicker and ball surfaces at the kick
+    # --- where the kicker stands at the kick: this decides the kick's dir_diff and edge_dist
+    kicker_distance: float     # ball centre to kicker centre
+    kicker_bearing: float      # the ball's direction off the kicker's body, deg (0: dead ahead)
     # --- ball motion (per cycle)
     ball_decay: float
     ball_speed_max: float
@@ -40,7 +46,8 @@ class Preset:
     player_speed_max: float
     player_accel_max: float
     player_rand: float
-    # --- kick: effective = power * kick_power_rate * (1 - 0.25*dir_diff/pi - 0.25*gap/margin)
+    # --- kick (penaltyzoo.kick): power * kick_power_rate * (1 - 0.25*dir_diff/180
+    #     - 0.25*edge_dist/kickable_margin), plus noise, capped at ball_accel_max
     kick_power_rate: float
     kick_rand: float
     kickable_margin: float
@@ -50,11 +57,20 @@ class Preset:
     side_dash_rate: float
     back_dash_rate: float
     effort: float
-    # --- keeper and ball: capture when centres are within capture_distance
+    dash_angle_step: float     # dash directions are rounded to multiples of this (0: any)
+    min_dash_power: float      # lower powers are raised to it; a negative power dashes backward
+    # --- the referee (penaltyzoo.referee): capture when the centres are within capture_distance
+    capture_rule: str          # "end_of_cycle" (HFO's referee) or "swept"
     capture_distance: float
-    catch_probability: float   # a failed catch deflects the ball (a parry)
+    catch_probability: float   # a capture or a catch fails with 1 - this: the ball is deflected
     parry_restitution: float
     post_restitution: float
+    # --- the goalie's catch (penaltyzoo.catch): a rectangle along body + catch direction
+    catchable_area_l: float
+    catchable_area_w: float
+    catch_ban_cycles: int      # after an attempt, no catch for this many cycles
+    min_catch_angle: float     # the catch direction, relative to the body, is bounded to these
+    max_catch_angle: float
     # --- referee
     ball_timeout_cycles: int   # the ball untouched this long after the kick: timeout
     max_trial_cycles: int
@@ -74,10 +90,22 @@ class Preset:
         """Inside the goal mouth the posts stop the keeper here."""
         return self.half_goal - self.post_radius - self.player_radius
 
+    @property
+    def kicker_gap(self) -> float:
+        """The gap between the kicker's and the ball's edges at the kick: rcssserver's
+        ``dist_ball``, negative when they overlap."""
+        return self.kicker_distance - self.player_radius - self.ball_radius
+
+    @property
+    def kickable_area(self) -> float:
+        """How far from a player's centre the ball's centre may be for a kick."""
+        return self.player_radius + self.ball_radius + self.kickable_margin
+
     def kick_speed(self, power: float) -> float:
         """Ball speed (m/cycle) a kick of ``power`` gives a ball at rest, before noise."""
-        rate = self.kick_power_rate * (1.0 - 0.25 * self.kicker_gap / self.kickable_margin)
-        return min(power * rate, self.ball_accel_max)
+        factor = kick.efficiency(self.kicker_bearing, self.kicker_gap, self.kickable_margin)
+        speed = abs(kick.bounded_power(self, power)) * self.kick_power_rate * factor
+        return min(speed, self.ball_accel_max)
 
     def dash_rate(self, direction_deg: float) -> float:
         """rcssserver's direction factor of a dash, relative to the body."""
@@ -88,16 +116,33 @@ class Preset:
             1.0 - (d - 90.0) / 90.0
         )
 
+    def dash_accel(self, power: float, direction_deg: float) -> tuple[float, float]:
+        """The acceleration of a dash relative to a body facing +x, as ``Player::dash`` has it:
+        power bounded to [min_dash_power, max_power], the direction to [-180, 180] and rounded to
+        ``dash_angle_step``; a negative power pushes the opposite way."""
+        power = max(self.min_dash_power, min(self.max_power, power))
+        if power == 0.0:
+            return 0.0, 0.0
+        direction = max(-180.0, min(180.0, direction_deg))
+        if self.dash_angle_step > 0.0:
+            # Python's round, like the server's rint, takes halves to even
+            direction = self.dash_angle_step * round(direction / self.dash_angle_step)
+        rate = max(0.0, min(1.0, self.dash_rate(direction)))
+        mag = min(abs(self.effort * power * rate * self.dash_power_rate), self.player_accel_max)
+        th = math.radians(direction + (180.0 if power < 0.0 else 0.0))
+        return mag * math.cos(th), mag * math.sin(th)
+
     def dash_steady_speed(self, power: float, direction_deg: float = 90.0) -> float:
         """Speed (m/cycle, as moved each cycle) a keeper settles at under a constant dash."""
-        accel = min(abs(power) * self.effort * self.dash_power_rate * self.dash_rate(
-            direction_deg), self.player_accel_max)
+        accel = math.hypot(*self.dash_accel(power, direction_deg))
         return min(accel / (1.0 - self.player_decay), self.player_speed_max)
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
 
+# Every number, the server parameter or HFO rule it comes from, and the reference measurement
+# that checks it: docs/physics.md.  rcssserver's names where the package keeps them.
 HFO = Preset(
     name="hfo",
     cycle_seconds=0.1,
@@ -109,7 +154,8 @@ HFO = Preset(
     field_width=68.0,
     ball_radius=0.085,
     player_radius=0.3,
-    kicker_gap=0.0,
+    kicker_distance=0.1,      # HFORef::resetField puts the kicker on the ball at (ball_x - 0.1)
+    kicker_bearing=0.0,       # facing the goal, the ball dead ahead
     ball_decay=0.94,
     ball_speed_max=3.0,
     ball_accel_max=2.7,
@@ -124,12 +170,20 @@ HFO = Preset(
     max_power=100.0,
     dash_power_rate=0.006,
     side_dash_rate=0.4,
-    back_dash_rate=0.6,
+    back_dash_rate=0.6,       # HFO's 15.2.2 (rcssserver 19.0.0: 0.7)
     effort=1.0,
-    capture_distance=0.3 + 0.7 + 0.085,   # player radius + kickable margin + ball radius
+    dash_angle_step=45.0,     # HFO's 15.2.2 (19.0.0: 1)
+    min_dash_power=-100.0,    # HFO's 15.2.2 (19.0.0: 0, no backward dash)
+    capture_rule="end_of_cycle",
+    capture_distance=0.3 + 0.7 + 0.085,   # HFO's kickable_area: player + kickable margin + ball
     catch_probability=1.0,
-    parry_restitution=0.5,                # unused while catches never fail
-    post_restitution=0.5,                 # our choice: rcssserver's post bounce is not modelled
+    parry_restitution=0.5,    # unused while captures and catches never fail
+    post_restitution=1.0,     # MPObject::_inc reflects the ball off a post, keeping its speed
+    catchable_area_l=1.2,
+    catchable_area_w=1.0,
+    catch_ban_cycles=5,
+    min_catch_angle=-180.0,   # HFO's 15.2.2 does not bound the catch direction (19.0.0: +-90)
+    max_catch_angle=180.0,
     ball_timeout_cycles=100,
     max_trial_cycles=1000,
     stop_speed=0.01,
@@ -140,9 +194,12 @@ HFO_CODE = dataclasses.replace(HFO, name="hfo_code", penalty_distance=10.5)
 
 # NAO scale.  SPL rules: 9 x 6 m field, 1.5 m clear goal width with 0.1 m posts, penalty mark
 # 1.3 m, 0.1 m ball, 30 s per penalty.  Estimates: a NAO walks sideways at about 0.25 m/s
-# (dash_power_rate gives a 0.025 m/cycle full-power steady speed); a strong NAO kick sends the
-# ball at about 4 m/s and it rolls about 4 m at power 40 (decay 0.96); a blocking keeper covers
-# about 0.1 m beyond its 0.15 m radius, and one block in five bounces off (catch_probability 0.8).
+# (dash_power_rate gives a 0.025 m/cycle full-power steady speed), in any direction and backward;
+# a strong NAO kick sends the ball at about 4 m/s and it rolls about 4 m at power 40 (decay
+# 0.96); a blocking keeper covers about 0.1 m beyond its 0.15 m radius, and one block in five
+# bounces off (catch_probability 0.8).  A real body stops a ball whatever the camera's frame
+# rate, so the capture is swept.  The catch is a dive to either side: about 0.5 m from the
+# centre to the hands, 0.25 m wide, and some 3 s (30 cycles) on the ground after it.
 SPL = Preset(
     name="spl",
     cycle_seconds=0.1,
@@ -154,7 +211,8 @@ SPL = Preset(
     field_width=6.0,
     ball_radius=0.05,
     player_radius=0.15,
-    kicker_gap=0.0,
+    kicker_distance=0.15 + 0.05,
+    kicker_bearing=0.0,
     ball_decay=0.96,
     ball_speed_max=1.0,
     ball_accel_max=0.45,
@@ -171,10 +229,18 @@ SPL = Preset(
     side_dash_rate=0.4,
     back_dash_rate=0.6,
     effort=1.0,
+    dash_angle_step=0.0,
+    min_dash_power=-100.0,
+    capture_rule="swept",
     capture_distance=0.15 + 0.1 + 0.05,
     catch_probability=0.8,
     parry_restitution=0.4,
     post_restitution=0.5,
+    catchable_area_l=0.5,
+    catchable_area_w=0.25,
+    catch_ban_cycles=30,
+    min_catch_angle=-90.0,
+    max_catch_angle=90.0,
     ball_timeout_cycles=100,
     max_trial_cycles=300,
     stop_speed=0.002,
@@ -186,11 +252,17 @@ CONTESTED = dataclasses.replace(HFO, name="contested")
 
 PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED)}
 
-_INT_FIELDS = {"ball_timeout_cycles", "max_trial_cycles"}
+# name -> the least value of an integer field
+_INT_FIELDS = {"ball_timeout_cycles": 1, "max_trial_cycles": 1, "catch_ban_cycles": 0}
+_CHOICE_FIELDS = {"capture_rule": CAPTURE_RULES}
 _PROBABILITIES = {"catch_probability", "ball_decay", "player_decay", "side_dash_rate",
                   "back_dash_rate", "parry_restitution", "post_restitution"}
-_MAY_BE_ZERO = {"kicker_gap", "ball_rand", "player_rand", "kick_rand", "goal_depth",
-                "parry_restitution", "post_restitution", "stop_speed", "catch_probability"}
+_MAY_BE_ZERO = {"ball_rand", "player_rand", "kick_rand", "goal_depth", "parry_restitution",
+                "post_restitution", "stop_speed", "catch_probability"}
+# fields with a range of their own (both ends included) rather than "positive"
+_RANGES = {"kicker_bearing": (0.0, 180.0), "dash_angle_step": (0.0, 180.0),
+           "min_dash_power": (-math.inf, 0.0), "min_catch_angle": (-180.0, 180.0),
+           "max_catch_angle": (-180.0, 180.0)}
 
 
 def register_preset(preset: Preset) -> None:
@@ -220,23 +292,48 @@ def make_preset(preset: str | Preset = "hfo", overrides: Mapping[str, Any] | Non
 
 
 def validate_preset(p: Preset) -> None:
+    """Every field of ``p`` in its range, and the fields that bound each other consistent; a
+    ValueError names the field and what it may be."""
     for f in dataclasses.fields(Preset):
-        if f.name == "name":
-            continue
-        value = getattr(p, f.name)
-        if f.name in _INT_FIELDS:
-            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
-                raise ValueError(f"preset field {f.name} must be a positive integer, got {value!r}")
-            continue
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(
-            value
-        ):
-            raise ValueError(f"preset field {f.name} must be a finite number, got {value!r}")
-        if value < 0 or (value == 0 and f.name not in _MAY_BE_ZERO):
-            raise ValueError(f"preset field {f.name} must be positive, got {value!r}")
-        if f.name in _PROBABILITIES and value > 1:
-            raise ValueError(f"preset field {f.name} must be at most 1, got {value!r}")
+        if f.name != "name":
+            _check_field(f.name, getattr(p, f.name))
     if p.penalty_distance >= p.field_length:
         raise ValueError("preset: penalty_distance must be less than field_length")
     if p.keeper_y_limit <= 0:
         raise ValueError("preset: the goal is too narrow for the keeper to stand in it")
+    if p.kicker_distance > p.kickable_area:
+        raise ValueError(
+            f"preset field kicker_distance must be at most the kickable area, player_radius + "
+            f"ball_radius + kickable_margin = {p.kickable_area:g}, got {p.kicker_distance!r}")
+    if p.min_dash_power < -p.max_power:
+        raise ValueError(f"preset field min_dash_power must be at least -max_power = "
+                         f"{-p.max_power:g}, got {p.min_dash_power!r}")
+    if p.min_catch_angle > p.max_catch_angle:
+        raise ValueError(f"preset fields min_catch_angle ({p.min_catch_angle!r}) and "
+                         f"max_catch_angle ({p.max_catch_angle!r}) must not cross")
+
+
+def _check_field(name: str, value: Any) -> None:
+    if name in _CHOICE_FIELDS:
+        choices = _CHOICE_FIELDS[name]
+        if value not in choices:
+            raise ValueError(f"preset field {name} must be one of {', '.join(choices)}, "
+                             f"got {value!r}")
+        return
+    if name in _INT_FIELDS:
+        least = _INT_FIELDS[name]
+        if not isinstance(value, int) or isinstance(value, bool) or value < least:
+            kind = "a positive integer" if least == 1 else "an integer >= 0"
+            raise ValueError(f"preset field {name} must be {kind}, got {value!r}")
+        return
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"preset field {name} must be a finite number, got {value!r}")
+    if name in _RANGES:
+        lo, hi = _RANGES[name]
+        if not lo <= value <= hi:
+            raise ValueError(f"preset field {name} must be in [{lo:g}, {hi:g}], got {value!r}")
+        return
+    if value < 0 or (value == 0 and name not in _MAY_BE_ZERO):
+        raise ValueError(f"preset field {name} must be positive, got {value!r}")
+    if name in _PROBABILITIES and value > 1:
+        raise ValueError(f"preset field {name} must be at most 1, got {value!r}")

@@ -4,6 +4,7 @@ argument or action gets."""
 
 from __future__ import annotations
 
+import importlib
 import math
 import warnings
 
@@ -19,9 +20,16 @@ from penaltyzoo.observations import KinematicObservation, SignedPermutation, The
 from penaltyzoo.presets import make_preset
 from penaltyzoo.state import SimState
 
+# the module, not the function of the same name that pettingzoo.test exports
+pettingzoo_seed_test = importlib.import_module("pettingzoo.test.seed_test")
+_pz_data_equivalence = pettingzoo_seed_test.data_equivalence
+
 KICKER, KEEPER = penaltyzoo.KICKER, penaltyzoo.KEEPER
 SPOT = 11.0
 STAY = 6                       # the no-dash action of "thesis6_stay"
+# power 40 with HFO's kicker 0.1 m behind the ball: rcssserver's kick factor for an edge
+# distance of 0.1 - 0.385 m is 1 + 0.25 * 0.285 / 0.7
+KICK_40 = 40 * 0.027 * (1 + 0.25 * 0.285 / 0.7)
 
 CONFIGS = [
     {},
@@ -41,8 +49,21 @@ def fast(e):
 
 
 # --------------------------------------------------------------------------- PettingZoo's tests
+def _nan_aware_equivalence(data_1, data_2, exact=False) -> bool:
+    """PettingZoo's data_equivalence, except that a float NaN equals a float NaN."""
+    if isinstance(data_1, float) and isinstance(data_2, float):
+        return data_1 == data_2 or (math.isnan(data_1) and math.isnan(data_2))
+    if isinstance(data_1, dict) and isinstance(data_2, dict):
+        return data_1.keys() == data_2.keys() and all(
+            _nan_aware_equivalence(data_1[k], data_2[k], exact) for k in data_1)
+    return _pz_data_equivalence(data_1, data_2, exact)
+
+
 @pytest.mark.parametrize("config", CONFIGS, ids=CONFIG_IDS)
-def test_pettingzoo_api_seed_and_render(config):
+def test_pettingzoo_api_seed_and_render(config, monkeypatch):
+    # a record's crossing point is NaN for a ball that bounced away from the goal, and PettingZoo
+    # compares floats with ==, under which NaN never equals itself
+    monkeypatch.setattr(pettingzoo_seed_test, "data_equivalence", _nan_aware_equivalence)
     with warnings.catch_warnings():
         # api_test warns that the two agents' observation spaces differ, which they do
         warnings.simplefilter("ignore", UserWarning)
@@ -156,7 +177,7 @@ def test_different_seeds_differ_with_noise_on():
     records = [play(e, shot(10.0), actions, seed=s)[1] for s in range(5)]
     speeds = {r["shot_speed"] for r in records}
     assert len(speeds) == 5, "kick noise must differ between seeds"
-    assert all(abs(s - 1.08) < 0.1 for s in speeds)
+    assert all(abs(s - KICK_40) < 0.1 for s in speeds)
 
 
 def test_noise_off_is_the_same_whatever_the_seed():
@@ -164,7 +185,7 @@ def test_noise_off_is_the_same_whatever_the_seed():
     a = play(e, shot(10.0), [0, 3], seed=1)[1]
     b = play(e, shot(10.0), [0, 3], seed=2)[1]
     assert _nan_equal(a, b)
-    assert a["shot_speed"] == pytest.approx(1.08, abs=1e-6)
+    assert a["shot_speed"] == pytest.approx(KICK_40, abs=1e-6)
 
 
 # --------------------------------------------------------------------------- episode ends

@@ -2,6 +2,7 @@
 
 Every expected value is computed here from rcssserver's formulas or from the geometry of the
 shot, with the constants typed in from the reference, never read back from the code under test.
+The replays of the real server's measurements are in ``test_rcss_reference.py``.
 """
 
 from __future__ import annotations
@@ -31,6 +32,10 @@ CAPTURE = 0.3 + 0.7 + 0.085
 GOAL_LIMIT = HALF_GOAL + POST_RADIUS
 SPOT = 11.0
 STOP_SPEED = 0.01            # the preset's "stopped" threshold (m/cycle)
+# HFO's referee puts the kicker on the ball at (ball_x - 0.1): the edges overlap by 0.285 m,
+# and rcssserver's kick factor 1 - 0.25 * edge_dist / kickable_margin exceeds 1
+KICKER_EDGE_DIST = 0.1 - PLAYER_RADIUS - BALL_RADIUS
+KICK_FACTOR = 1.0 - 0.25 * KICKER_EDGE_DIST / 0.7
 
 # a kick that reaches the 3.0 m/cycle speed cap: power 100 x 0.04 = 4.0 <= accel cap 4.0
 AT_SPEED_CAP = {"kick_power_rate": 0.04, "ball_accel_max": 4.0}
@@ -67,13 +72,18 @@ def rolled(v0: float, n: int) -> float:
     return v0 * (1.0 - BALL_DECAY**n) / (1.0 - BALL_DECAY)
 
 
+def kick_speed(power: float) -> float:
+    """The hfo preset's kick from rest: power bounded to 100, the kicker 0.1 m behind the ball."""
+    return min(min(power, 100.0) * KICK_POWER_RATE * KICK_FACTOR, BALL_ACCEL_MAX)
+
+
 # --------------------------------------------------------------------------- ball closed forms
 @pytest.mark.parametrize("power", [10.0, 40.0, 75.0, 100.0, 130.0])
 def test_ball_travel_closed_form(power):
     # far from the goal and away from the keeper, so nothing but decay acts on the ball
     d = 50.0
     sim = make_sim(keeper_y=6.0, penalty_distance=d)
-    v0 = min(power * KICK_POWER_RATE, BALL_ACCEL_MAX)
+    v0 = kick_speed(power)
     angle = -15.0
     sim.set_shot(angle, power)
     checkpoints = {1, 2, 3, 5, 10, 20, 30}
@@ -105,22 +115,27 @@ def test_power_beyond_the_accel_cap_is_capped_at_2_7():
     assert sim.ball_pos[0] == pytest.approx(50.0 - 2.0, abs=1e-12)
 
 
-def test_kick_speed_of_power_40():
-    sim = make_sim(keeper_y=6.0)
+@pytest.mark.parametrize("kicker_distance, speed", [
+    (None, 40 * 0.027 * KICK_FACTOR),    # HFO's placement: 1.18993 m/cycle
+    (PLAYER_RADIUS + BALL_RADIUS, 1.08),  # touching, dead ahead: the package's kick before
+])
+def test_kick_speed_of_power_40(kicker_distance, speed):
+    overrides = {} if kicker_distance is None else {"kicker_distance": kicker_distance}
+    sim = make_sim(keeper_y=6.0, **overrides)
     sim.set_shot(0.0, 40.0)
     sim.step()
-    assert sim.shot_speed == pytest.approx(40 * 0.027, abs=1e-12)
-    assert SPOT - sim.ball_pos[0] == pytest.approx(1.08, abs=1e-12)
-    assert sim.preset.kick_speed(40.0) == pytest.approx(1.08, abs=1e-12)
+    assert sim.shot_speed == pytest.approx(speed, abs=1e-12)
+    assert SPOT - sim.ball_pos[0] == pytest.approx(speed, abs=1e-12)
+    assert sim.preset.kick_speed(40.0) == pytest.approx(speed, abs=1e-12)
 
 
 def test_ball_rolls_v0_over_0_06_and_stops():
     d, power = 50.0, 40.0
-    v0 = power * KICK_POWER_RATE
+    v0 = kick_speed(power)
     sim = make_sim(keeper_y=6.0, penalty_distance=d)
     rec = play(sim, 0.0, power)
     assert rec["outcome"] == "stopped"
-    total = v0 / (1.0 - BALL_DECAY)             # 18 m
+    total = v0 / (1.0 - BALL_DECAY)             # 19.8 m
     # it stops once slower than the stop speed; what it had left to roll is under that / 0.06
     left = STOP_SPEED / (1.0 - BALL_DECAY)
     assert total - left <= d - sim.ball_pos[0] <= total
@@ -206,9 +221,10 @@ def positions_straight(d: float, v0: float, n: int) -> list[float]:
 
 
 def test_ball_at_speed_cap_straight_at_keeper_is_always_captured():
+    """The swept rule: a ball cannot pass the keeper's capture circle between two cycles."""
     phases, tunnel_cases = [], 0
     for d in np.linspace(6.0, 9.0, 61):
-        sim = make_sim(penalty_distance=float(d), **AT_SPEED_CAP)
+        sim = make_sim(penalty_distance=float(d), capture_rule="swept", **AT_SPEED_CAP)
         rec = play(sim, 0.0, 100.0)
         assert rec["outcome"] == "save", f"start {d}: {rec['outcome']}"
         assert rec["touched"]
@@ -272,8 +288,8 @@ def closest_approach(d, angle, v0, ky0, dash_power, dash_dir) -> float:
 @pytest.mark.parametrize("dash_power, dash_dir", [(0.0, 0.0), (100.0, -90.0), (66.6, 90.0),
                                                   (100.0, 90.0)])
 def test_capture_distance_relative_motion_sweep(dash_power, dash_dir):
-    """A ball passing the keeper at the speed cap: just inside the capture distance is caught,
-    just outside is not, with the keeper standing or dashing."""
+    """The swept rule: a ball passing the keeper at the speed cap just inside the capture
+    distance is caught, just outside is not, with the keeper standing or dashing."""
     d, angle, v0, eps = SPOT, 20.0, BALL_SPEED_MAX, 2e-4
 
     def gap(ky0):
@@ -293,7 +309,7 @@ def test_capture_distance_relative_motion_sweep(dash_power, dash_dir):
     for ky0, caught in ((edge + eps, True), (edge - eps, False)):
         assert (gap(ky0) < 0) == caught
         assert abs(gap(ky0)) < 1e-3          # within a millimetre of the capture distance
-        sim = make_sim(keeper_y=ky0, **AT_SPEED_CAP)
+        sim = make_sim(keeper_y=ky0, capture_rule="swept", **AT_SPEED_CAP)
         rec = play(sim, angle, 100.0, keeper=(dash_power, dash_dir))
         if caught:
             assert rec["outcome"] == "save", (ky0, rec)
@@ -310,14 +326,17 @@ def test_capture_distance_relative_motion_sweep(dash_power, dash_dir):
 
 
 # --------------------------------------------------------------------------- outcomes
-def test_goal_at_centre_with_keeper_aside():
-    sim = make_sim(keeper_y=6.0)
+@pytest.mark.parametrize("rule, beyond", [("end_of_cycle", BALL_RADIUS), ("swept", 0.0)])
+def test_goal_at_centre_with_keeper_aside(rule, beyond):
+    sim = make_sim(keeper_y=6.0, capture_rule=rule)
     rec = play(sim, 0.0, 40.0)
     assert rec["outcome"] == "goal"
     assert rec["crossing_y"] == pytest.approx(0.0, abs=1e-9)
     assert rec["side"] == "centre"
-    # crossed in the cycle the closed form says: first n with rolled(1.08, n) >= 11
-    n = next(k for k in range(1, 100) if rolled(1.08, k) >= SPOT)
+    # in the cycle the closed form says: HFO's referee, the first end of a cycle with the whole
+    # ball over the line; the swept rule, the cycle in which its centre reaches the line
+    n = next(k for k in range(1, 100) if rolled(kick_speed(40.0), k) > SPOT + beyond
+             or (beyond == 0.0 and rolled(kick_speed(40.0), k) >= SPOT))
     assert rec["cycles"] == n
 
 
@@ -359,7 +378,7 @@ def test_straight_at_keeper_is_a_save():
 
 def test_weak_shot_is_stopped_before_the_line():
     power = 3.0
-    v0 = power * KICK_POWER_RATE
+    v0 = kick_speed(power)
     assert v0 / (1.0 - BALL_DECAY) < SPOT - CAPTURE       # it cannot reach keeper or line
     sim = make_sim()
     rec = play(sim, 5.0, power)
@@ -381,9 +400,11 @@ def test_shot_at_post_centre_is_post(sign):
     assert not rec["touched"]
 
 
-@pytest.mark.parametrize("inside, outcome", [(0.03, "post"), (0.07, "goal"), (0.11, "goal")])
+@pytest.mark.parametrize("inside, outcome", [(0.03, "post"), (0.07, "post"), (0.11, "goal")])
 def test_glancing_post_hit_does_not_stick_to_the_post(inside, outcome):
-    """A ball clipping a post is deflected (in, or back out), never left sitting on it."""
+    """A ball clipping a post is deflected (in, or back out), never left sitting on it.  The
+    posts are elastic, as rcssserver's (MPObject::_inc keeps the speed and mirrors the heading):
+    at 0.07 m inside the post the ball comes back out."""
     y = HALF_GOAL - inside
     # its path passes within ball + post radius of the post centre: it must touch the post
     assert point_line_distance(0.0, HALF_GOAL, SPOT, 0.0, 0.0, y) < BALL_RADIUS + POST_RADIUS
@@ -433,7 +454,10 @@ def test_a_catch_after_a_parry_is_a_save_and_a_parry_alone_is_not():
     """catch_probability 0.5, noise off: after a parry the keeper runs after the ball; when it
     catches it the keeper ends holding the ball (a save, touched); when it does not, the trial is
     a parry (or a goal), never a save."""
-    sim = make_sim(catch_probability=0.5)
+    # staged at the kick's old speed (the kicker touching the ball, 1.08 m/cycle): at HFO's
+    # 1.19 m/cycle the parried ball stays inside the circle of the keeper that runs after it
+    sim = make_sim(catch_probability=0.5, capture_rule="swept",
+                   kicker_distance=PLAYER_RADIUS + BALL_RADIUS)
     events = _spy_events(sim)
     counts = {"parry_then_catch": 0, "parry": 0, "clean_save": 0}
     for seed in range(40):
@@ -501,7 +525,7 @@ def test_run_up_delays_the_kick():
         sim.step()
         assert sim.ball_pos == (SPOT, 0.0)
     sim.step()
-    assert SPOT - sim.ball_pos[0] == pytest.approx(1.08, abs=1e-12)
+    assert SPOT - sim.ball_pos[0] == pytest.approx(kick_speed(40.0), abs=1e-12)
 
 
 def test_the_kicker_touches_the_ball_once():

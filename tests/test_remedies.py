@@ -55,7 +55,11 @@ def test_weak_side_phase_aims_at_the_probed_weak_side(lefty, tmp_path):
     df = read_records(tmp_path / "run")
     assert (df["phase"] == "weak:probe").sum() == 120
     weak = df[df["phase"] == "weak"]
-    assert len(weak) == 60 and (weak["side"] == "right").all()
+    # every shot aimed right; a ball that bounced back off a post has no crossing point (side
+    # "none"), every other one crossed on the right
+    assert len(weak) == 60 and (weak["shot_angle_deg"] < 0).all()
+    crossed = weak[weak["side"] != "none"]
+    assert len(crossed) >= 55 and (crossed["side"] == "right").all()
     assert list(df["trial"]) == list(range(len(df)))
 
 

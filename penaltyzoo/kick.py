@@ -1,0 +1,68 @@
+"""rcssserver's kick (``Player::kick`` in ``src/player.cpp``, the same in 15.2.2 and 19.0.0).
+
+Where the ball lies relative to the kicker decides how much of the kick's power reaches it::
+
+    effective = power * kick_power_rate * (1 - 0.25*dir_diff/180 - 0.25*edge_dist/kickable_margin)
+
+``dir_diff`` is the ball's direction off the kicker's body (degrees, 0..180) and ``edge_dist``
+the gap between the two bodies' edges (centre distance - player radius - ball radius; negative
+when they overlap, and then the factor exceeds 1).  The kick noise grows where the factor falls,
+and with the ball's speed::
+
+    max_noise = kick_rand * |power|/max_power * (pos_rate + speed_rate)
+    pos_rate   = 0.5 + 0.25*(dir_diff/180 + edge_dist/kickable_margin)
+    speed_rate = 0.5 + 0.5*|ball velocity| / (ball_speed_max * ball_decay)
+
+The noise vector (length U(0, max_noise), direction U(-pi, pi)) joins the kick's acceleration
+before ``ball_accel_max`` caps the sum (``MPObject::_inc``).  Power is bounded to
+``[-max_power, max_power]`` as the server's ``NormalizeKickPower`` does.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .presets import Preset
+
+
+def efficiency(dir_diff_deg: float, edge_dist: float, kickable_margin: float) -> float:
+    """The share of a kick's power that reaches the ball (1 for a ball touching the body dead
+    ahead; from 0.5 at the far edge of the kickable area behind the kicker)."""
+    return 1.0 - 0.25 * dir_diff_deg / 180.0 - 0.25 * edge_dist / kickable_margin
+
+
+def noise_rate(dir_diff_deg: float, edge_dist: float, kickable_margin: float,
+               ball_speed: float, ball_speed_max: float, ball_decay: float) -> float:
+    """``pos_rate + speed_rate`` of the server: the kick noise per unit of kick_rand * power."""
+    pos_rate = 0.5 + 0.25 * (dir_diff_deg / 180.0 + edge_dist / kickable_margin)
+    speed_rate = 0.5 + 0.5 * ball_speed / (ball_speed_max * ball_decay)
+    return pos_rate + speed_rate
+
+
+def bounded_power(preset: Preset, power: float) -> float:
+    return max(-preset.max_power, min(preset.max_power, power))
+
+
+def kick_accel(preset: Preset, angle_deg: float, power: float, ball_vel: tuple[float, float],
+               polar: Callable[[float], tuple[float, float]] | None) -> tuple[float, float]:
+    """The acceleration a kick gives the ball, in the pitch frame: aimed ``angle_deg`` off the
+    line to the goal centre (the kicker faces the goal, so this is the server's kick direction
+    relative to the body), with noise drawn by ``polar(max_length)`` unless it is None."""
+    p = preset
+    power = bounded_power(p, power)
+    gap = p.kicker_gap
+    accel = power * p.kick_power_rate * efficiency(p.kicker_bearing, gap, p.kickable_margin)
+    th = math.radians(angle_deg)
+    ax, ay = -accel * math.cos(th), accel * math.sin(th)
+    if polar is not None and power != 0.0:
+        rate = noise_rate(p.kicker_bearing, gap, p.kickable_margin, math.hypot(*ball_vel),
+                          p.ball_speed_max, p.ball_decay)
+        nx, ny = polar(p.kick_rand * abs(power) / p.max_power * rate)
+        ax, ay = ax + nx, ay + ny
+    norm = math.hypot(ax, ay)
+    if norm > p.ball_accel_max:
+        ax, ay = ax * p.ball_accel_max / norm, ay * p.ball_accel_max / norm
+    return ax, ay
