@@ -7,6 +7,8 @@ from typing import Any
 
 import numpy as np
 
+from penaltyzoo import catch
+from penaltyzoo.actions import CATCH, DASH
 from penaltyzoo.agent import AgentContext, BaseAgent
 
 
@@ -19,7 +21,8 @@ class RandomKeeper(BaseAgent):
 
 class StillKeeper(BaseAgent):
     """Stays where it is: the ``stay`` action where the set has one; otherwise the two gentlest
-    opposite dashes in turn, which keep it within a few centimetres of its start."""
+    opposite dashes in turn, which keep it within a few centimetres of its start.  It never
+    catches."""
 
     name = "still"
     role = "keeper"
@@ -27,12 +30,13 @@ class StillKeeper(BaseAgent):
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
         actions = context.keeper_actions
-        stay = [i for i, a in enumerate(actions) if a.power == 0.0]
+        dashes = [i for i, a in enumerate(actions) if a.kind == DASH]
+        stay = [i for i in dashes if actions[i].power == 0.0]
         if stay:
             self.cycle_actions = [stay[0]]
         else:
-            gentlest = min(a.power for a in actions)
-            self.cycle_actions = [i for i, a in enumerate(actions) if a.power == gentlest]
+            gentlest = min(actions[i].power for i in dashes)
+            self.cycle_actions = [i for i in dashes if actions[i].power == gentlest]
         self.turn = 0
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
@@ -49,6 +53,11 @@ class OracleKeeper(BaseAgent):
     noise-free outcome — its position once the residual speed has decayed — lands nearest that
     point.  Before the kick it holds its ground: it does not know the shot.
 
+    With a catch in its action set it catches whenever the catch is certain: the preset's
+    ``catch_probability`` is 1 and the ball, where it is now (the server judges the catch
+    before the cycle's movement), lies in the catchable area.  A certain catch ends the trial,
+    so the catch ban never stops it.
+
     Its save rate against a kicker is the limit for a keeper with these actions; learning keepers
     are measured against it.
     """
@@ -59,16 +68,17 @@ class OracleKeeper(BaseAgent):
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
         p = context.preset
+        self.preset = p
         self.decay = p.player_decay
-        # the y-acceleration each action gives a keeper facing the kicker (noise-free)
-        accels = []
-        for action in context.keeper_actions:
-            power, direction = action.power, action.angle
-            mag = min(abs(power) * p.effort * p.dash_power_rate * p.dash_rate(direction),
-                      p.player_accel_max) * np.sign(power)
-            accels.append(mag * np.sin(np.radians(direction)))
-        self.accel_y = np.asarray(accels)
         self.speed_max = p.player_speed_max
+        actions = context.keeper_actions
+        # the y-acceleration each dash gives a keeper facing the kicker (noise-free)
+        self.dash_index = np.asarray([i for i, a in enumerate(actions) if a.kind == DASH])
+        self.accel_y = np.asarray([p.dash_accel(actions[i].power, actions[i].angle)[1]
+                                   for i in self.dash_index])
+        catches = [i for i, a in enumerate(actions) if a.kind == CATCH]
+        self.catch_index = catches[0] if catches and p.catch_probability >= 1.0 else None
+        self.catch_angle = actions[catches[0]].angle if catches else float("nan")
 
     def target_y(self, state: tuple[float, ...]) -> float | None:
         bx, by, vx, vy, kx, ky = state[:6]
@@ -76,12 +86,21 @@ class OracleKeeper(BaseAgent):
             return None
         return by + vy * (kx - bx) / vx
 
+    def catch_is_certain(self, state: tuple[float, ...]) -> bool:
+        if self.catch_index is None:
+            return False
+        rx, ry = state[0] - state[4], state[1] - state[5]
+        return catch.in_area(self.preset, rx, ry, catch.direction(self.preset, rx, ry,
+                                                                   self.catch_angle))
+
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
-        state = info["state"]
+        state = info["state"]          # a SimState, or a tuple in its order (GuessingKeeper)
+        if self.catch_is_certain(state):
+            return self.catch_index
         target = self.target_y(state)
         ky, kvy = state[5], state[7]
         if target is None:
             target = ky - kvy * self.decay / (1.0 - self.decay)   # hold: cancel the drift
         v = np.clip(kvy + self.accel_y, -self.speed_max, self.speed_max)
         rest = ky + v + v * self.decay / (1.0 - self.decay)
-        return int(np.argmin(np.abs(rest - target)))
+        return int(self.dash_index[np.argmin(np.abs(rest - target))])

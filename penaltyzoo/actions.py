@@ -2,9 +2,11 @@
 
 A keeper action is a dash: ``Action("dash", power, direction)`` with the direction relative to
 its body, which faces the kicker (+x), so +90 is a sideways dash to ``+y``, the keeper's left
-(see :mod:`penaltyzoo.sides`).  A kicker action is a shot: ``Action("shot", power, angle)`` with
-the angle measured at the ball from the line to the goal centre, positive toward the keeper's
-left.  Either way the left-right reflection of an action negates its angle.
+(see :mod:`penaltyzoo.sides`); or the goalie's catch, ``Action("catch", 0.0, direction)``, with
+the direction relative to the body and NaN meaning "at the ball" (:mod:`penaltyzoo.catch`).  A
+kicker action is a shot: ``Action("shot", power, angle)`` with the angle measured at the ball
+from the line to the goal centre, positive toward the keeper's left.  Either way the left-right
+reflection of an action negates its angle (NaN stays NaN: a catch at the ball is its own mirror).
 """
 
 from __future__ import annotations
@@ -15,15 +17,16 @@ from typing import NamedTuple
 
 import numpy as np
 
-DASH, SHOT = "dash", "shot"
+DASH, SHOT, CATCH = "dash", "shot", "catch"
 
 
 class Action(NamedTuple):
     """One entry of an action table."""
 
-    kind: str        # "dash" (keeper) or "shot" (kicker)
-    power: float     # 0..100
-    angle: float     # degrees: a dash's direction relative to the body, a shot's aim
+    kind: str        # "dash" or "catch" (keeper), "shot" (kicker)
+    power: float     # 0..100 (a catch has none: 0)
+    angle: float     # degrees: a dash's or catch's direction relative to the body (a catch's
+                     # NaN: at the ball), a shot's aim
 
     def mirrored(self) -> Action:
         return self._replace(angle=-self.angle + 0.0)
@@ -38,10 +41,13 @@ def _dashes(*pairs: tuple[float, float]) -> tuple[Action, ...]:
 _THESIS6 = _dashes((33.3, 90.0), (66.6, 90.0), (100.0, 90.0),
                    (33.3, -90.0), (66.6, -90.0), (100.0, -90.0))
 STAY = Action(DASH, 0.0, 0.0)
+# rcssserver's goalie can also catch (the thesis's keeper never did): aimed at the ball
+CATCH_AT_BALL = Action(CATCH, 0.0, math.nan)
 
 KEEPER_ACTION_SETS: dict[str, tuple[Action, ...]] = {
     "thesis6": _THESIS6,
     "thesis6_stay": _THESIS6 + (STAY,),
+    "thesis6_catch": _THESIS6 + (CATCH_AT_BALL,),
 }
 
 

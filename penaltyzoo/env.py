@@ -28,6 +28,7 @@ from pettingzoo import AECEnv
 from pettingzoo.utils import wrappers
 
 from .actions import (
+    CATCH,
     KICKER_ACTION_SETS,
     Action,
     aim_points,
@@ -74,7 +75,8 @@ class raw_env(AECEnv):
     preset, preset_overrides: the physics (``hfo``, ``hfo_code``, ``spl``, or a ``Preset``).
     noise: True/False, or {"ball", "kick", "keeper": bool}.
     keeper_observation ("thesis" | "kinematic") with observation_options (thesis bins).
-    keeper_actions ("thesis6" | "thesis6_stay"), keeper_stay (add a no-dash action).
+    keeper_actions ("thesis6" | "thesis6_stay" | "thesis6_catch": the six dashes and a catch at
+    the ball), keeper_stay (add a no-dash action).
     keeper_reward ("sparse" | "shaped"), outcome_rewards (per outcome), shaping_scale.
     kicker_actions: "box" ([angle_deg, power] in Box) or "aim" (Discrete: kicker_aims points
     across the goal x kicker_powers, kicker_aim_margin from the posts).
@@ -230,8 +232,11 @@ class raw_env(AECEnv):
             self._kick(action)
             self.agent_selection = KEEPER
             return
-        dash = self.keeper_action_table[self._keeper_index(action)]
-        ended = self.sim.step(dash.power, dash.angle)
+        keeper_action = self.keeper_action_table[self._keeper_index(action)]
+        if keeper_action.kind == CATCH:
+            ended = self.sim.step_catch(keeper_action.angle)
+        else:
+            ended = self.sim.step(keeper_action.power, keeper_action.angle)
         self._keeper_steps += 1
         self._state = self.sim.state()
         truncated = not ended and self.sim.cycle >= self.max_cycles

@@ -522,7 +522,8 @@ def test_bad_kicker_aim_action(action):
     ({"preset": "nope"}, r"unknown preset 'nope'; valid presets: hfo, hfo_code, spl"),
     ({"keeper_observation": "pixels"}, r"unknown keeper_observation 'pixels'; valid: thesis, "
                                        r"kinematic"),
-    ({"keeper_actions": "nine"}, r"unknown keeper_actions 'nine'; valid: thesis6, thesis6_stay"),
+    ({"keeper_actions": "nine"}, r"unknown keeper_actions 'nine'; valid: thesis6, thesis6_stay, "
+                                 r"thesis6_catch"),
     ({"kicker_actions": "grid"}, r"unknown kicker_actions 'grid'; valid: box, aim"),
     ({"keeper_reward": "dense"}, r"unknown keeper_reward 'dense'; valid: sparse, shaped"),
     ({"run_up_cycles": -1}, r"run_up_cycles must be at least 0"),
