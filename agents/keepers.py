@@ -11,6 +11,9 @@ from penaltyzoo import catch
 from penaltyzoo.actions import CATCH, DASH
 from penaltyzoo.agent import AgentContext, BaseAgent
 
+# two dashes whose resting points lie this close to the target (m) are equally good
+_TIE = 1e-9
+
 
 class RandomKeeper(BaseAgent):
     """Uniformly random actions (BaseAgent's default)."""
@@ -51,7 +54,9 @@ class OracleKeeper(BaseAgent):
     """Knows the physics and sees the true state (``info["state"]``): each cycle it predicts
     where the ball's line of travel meets its own line of movement and takes the dash whose
     noise-free outcome — its position once the residual speed has decayed — lands nearest that
-    point.  Before the kick it holds its ground: it does not know the shot.
+    point.  Before the kick it holds its ground: it does not know the shot.  Where dashes tie
+    (a keeper at rest with no stay action has only a left and a right one to hold it with) it
+    draws one from its seeded generator, so that it favours neither side.
 
     With a catch in its action set it catches whenever the catch is certain: the preset's
     ``catch_probability`` is 1 and the ball, where it is now (the server judges the catch
@@ -102,5 +107,7 @@ class OracleKeeper(BaseAgent):
         if target is None:
             target = ky - kvy * self.decay / (1.0 - self.decay)   # hold: cancel the drift
         v = np.clip(kvy + self.accel_y, -self.speed_max, self.speed_max)
-        rest = ky + v + v * self.decay / (1.0 - self.decay)
-        return int(self.dash_index[np.argmin(np.abs(rest - target))])
+        miss = np.abs(ky + v + v * self.decay / (1.0 - self.decay) - target)
+        best = np.flatnonzero(miss <= miss.min() + _TIE)
+        pick = best[0] if len(best) == 1 else best[self.rng.integers(len(best))]
+        return int(self.dash_index[pick])
