@@ -97,9 +97,12 @@ def judge_end_of_cycle(sim: Simulator, px: float, py: float) -> None:
     bx, by = sim.bx, sim.by
     if px > 0.0 >= bx:
         sim.crossing_y = line_crossing_y(px, py, bx, by)
-    if hfo_goal(px, py, bx, by, p.ball_radius, p.goal_limit):
+    rx, ry = bx - sim.kx, by - sim.ky
+    inside = rx * rx + ry * ry < p.capture_distance * p.capture_distance
+    # (the cheap tests first, on the hot path: hfo_goal only once the ball is over the line)
+    if bx < -p.ball_radius and hfo_goal(px, py, bx, by, p.ball_radius, p.goal_limit):
         sim.outcome = "goal"
-    elif not in_field(px, py, p.field_length, p.field_width / 2):
+    elif not in_field(px, py, p.field_length, sim._half_width):
         sim.outcome = sim._not_goal("wide")
         if math.isnan(sim.crossing_y):               # it left by a touchline or the far end
             sim.crossing_y = sim._extrapolate()
@@ -107,7 +110,7 @@ def judge_end_of_cycle(sim: Simulator, px: float, py: float) -> None:
             sim.kicked and sim.cycle - sim.kick_cycle >= p.ball_timeout_cycles):
         sim.outcome = sim._not_goal("timeout") if sim.kicked else "timeout"
         sim.crossing_y = sim._extrapolate()
-    elif _captured(sim):
+    elif inside and _captured(sim, rx, ry):
         sim.outcome = "save"
         sim.touched = True
         sim.ball_vel = (0.0, 0.0)                    # the goalie holds it
@@ -115,17 +118,15 @@ def judge_end_of_cycle(sim: Simulator, px: float, py: float) -> None:
     elif sim.kicked and math.hypot(*sim.ball_vel) < p.stop_speed:
         sim.outcome = sim._not_goal("stopped")
         sim.crossing_y = sim._extrapolate()
-
-
-def _captured(sim: Simulator) -> bool:
-    """The centres within the capture distance now.  A capture that fails its
-    ``catch_probability`` roll deflects the ball away from the keeper (a parry), and the keeper
-    cannot try again until the ball has left its circle."""
-    p = sim.preset
-    rx, ry = sim.bx - sim.kx, sim.by - sim.ky
-    if rx * rx + ry * ry >= p.capture_distance * p.capture_distance:
+    if not inside:
         sim.inside_capture = False
-        return False
+
+
+def _captured(sim: Simulator, rx: float, ry: float) -> bool:
+    """The ball, at ``(rx, ry)`` from the keeper, is within the capture distance.  A capture
+    that fails its ``catch_probability`` roll deflects the ball away from the keeper (a parry),
+    and the keeper cannot try again until the ball has left its circle."""
+    p = sim.preset
     if sim.inside_capture:
         return False
     if p.catch_probability >= 1.0 or sim.uniform() < p.catch_probability:
