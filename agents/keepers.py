@@ -8,7 +8,12 @@ from typing import Any
 
 import numpy as np
 
+from penaltyzoo.envs.actions import CATCH, DASH
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
+from penaltyzoo.sim import catch
+
+# two dashes whose resting points lie this close to the target (m) are equally good
+_TIE = 1e-9
 
 
 class RandomKeeper(BaseAgent):
@@ -20,7 +25,8 @@ class RandomKeeper(BaseAgent):
 
 class StillKeeper(BaseAgent):
     """Stays where it is: the ``stay`` action where the set has one; otherwise the two gentlest
-    opposite dashes in turn, which keep it within a few centimetres of its start."""
+    opposite dashes in turn, which keep it within a few centimetres of its start.  It never
+    catches."""
 
     name = "still"
     role = "keeper"
@@ -28,12 +34,13 @@ class StillKeeper(BaseAgent):
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
         actions = context.keeper_actions
-        stay = [i for i, a in enumerate(actions) if a.power == 0.0]
+        dashes = [i for i, a in enumerate(actions) if a.kind == DASH]
+        stay = [i for i in dashes if actions[i].power == 0.0]
         if stay:
             self.cycle_actions = [stay[0]]
         else:
-            gentlest = min(a.power for a in actions)
-            self.cycle_actions = [i for i, a in enumerate(actions) if a.power == gentlest]
+            gentlest = min(actions[i].power for i in dashes)
+            self.cycle_actions = [i for i in dashes if actions[i].power == gentlest]
         self.turn = 0
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
@@ -48,7 +55,14 @@ class OracleKeeper(BaseAgent):
     """Knows the physics and sees the true state (``info["state"]``): each cycle it predicts
     where the ball's line of travel meets its own line of movement and takes the dash whose
     noise-free outcome — its position once the residual speed has decayed — lands nearest that
-    point.  Before the kick it holds its ground: it does not know the shot.
+    point.  Before the kick it holds its ground: it does not know the shot.  Where dashes tie
+    (a keeper at rest with no stay action has only a left and a right one to hold it with) it
+    draws one from its seeded generator, so that it favours neither side.
+
+    With a catch in its action set it catches whenever the catch is certain: the preset's
+    ``catch_probability`` is 1 and the ball, where it is now (the server judges the catch
+    before the cycle's movement), lies in the catchable area.  A certain catch ends the trial,
+    so the catch ban never stops it.
 
     Its save rate against a kicker is the limit for a keeper with these actions; learning keepers
     are measured against it.
@@ -60,16 +74,17 @@ class OracleKeeper(BaseAgent):
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
         p = context.preset
+        self.preset = p
         self.decay = p.player_decay
-        # the y-acceleration each action gives a keeper facing the kicker (noise-free)
-        accels = []
-        for action in context.keeper_actions:
-            power, direction = action.power, action.angle
-            mag = min(abs(power) * p.effort * p.dash_power_rate * p.dash_rate(direction),
-                      p.player_accel_max) * np.sign(power)
-            accels.append(mag * np.sin(np.radians(direction)))
-        self.accel_y = np.asarray(accels)
         self.speed_max = p.player_speed_max
+        actions = context.keeper_actions
+        # the y-acceleration each dash gives a keeper facing the kicker (noise-free)
+        self.dash_index = np.asarray([i for i, a in enumerate(actions) if a.kind == DASH])
+        self.accel_y = np.asarray([p.dash_accel(actions[i].power, actions[i].angle)[1]
+                                   for i in self.dash_index])
+        catches = [i for i, a in enumerate(actions) if a.kind == CATCH]
+        self.catch_index = catches[0] if catches and p.catch_probability >= 1.0 else None
+        self.catch_angle = actions[catches[0]].angle if catches else float("nan")
 
     def target_y(self, state: tuple[float, ...]) -> float | None:
         bx, by, vx, vy, kx, ky = state[:6]
@@ -77,15 +92,26 @@ class OracleKeeper(BaseAgent):
             return None
         return by + vy * (kx - bx) / vx
 
+    def catch_is_certain(self, state: tuple[float, ...]) -> bool:
+        if self.catch_index is None:
+            return False
+        rx, ry = state[0] - state[4], state[1] - state[5]
+        return catch.in_area(self.preset, rx, ry, catch.direction(self.preset, rx, ry,
+                                                                   self.catch_angle))
+
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> int:
-        state = info["state"]
+        state = info["state"]          # a SimState, or a tuple in its order (GuessingKeeper)
+        if self.catch_is_certain(state):
+            return self.catch_index
         target = self.target_y(state)
         ky, kvy = state[5], state[7]
         if target is None:
             target = ky - kvy * self.decay / (1.0 - self.decay)   # hold: cancel the drift
         v = np.clip(kvy + self.accel_y, -self.speed_max, self.speed_max)
-        rest = ky + v + v * self.decay / (1.0 - self.decay)
-        return int(np.argmin(np.abs(rest - target)))
+        miss = np.abs(ky + v + v * self.decay / (1.0 - self.decay) - target)
+        best = np.flatnonzero(miss <= miss.min() + _TIE)
+        pick = best[0] if len(best) == 1 else best[self.rng.integers(len(best))]
+        return int(self.dash_index[pick])
 
 
 class GuessingKeeper(BaseAgent):
