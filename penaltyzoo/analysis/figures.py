@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from penaltyzoo.analysis.gametheory import Payoff
+from penaltyzoo.analysis.report_kit import number
 from penaltyzoo.core.outcomes import OUTCOMES
 
 
@@ -140,7 +141,7 @@ def payoff_heatmap(payoff: Payoff | pd.DataFrame, path: Path, title: str | None 
     image = ax.imshow(np.ma.masked_invalid(a), vmin=0.0, vmax=1.0, cmap="RdYlGn", aspect="auto")
     for i in range(a.shape[0]):
         for j in range(a.shape[1]):
-            text = "-" if math.isnan(a[i, j]) else f"{a[i, j]:.2f}"
+            text = number(a[i, j], ".2f")
             if counts is not None:
                 text += f"\nn={int(counts.iat[i, j])}"
             ax.text(j, i, text, ha="center", va="center", fontsize=8)

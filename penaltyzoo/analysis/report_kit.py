@@ -2,14 +2,17 @@
 
 A report is built once as a list of :class:`Block` (headings, paragraphs, lists, tables,
 images) and rendered twice, to Markdown and to self-contained HTML, so the two files always
-say the same thing.  The formatting helpers give every report one way to write a percentage,
-an interval and a p-value, and one marker for a missing value (an empty cell).
+say the same thing.  The formatting helpers give every report of the package (the run report,
+the league's, the studies') one way to write a number, a percentage, an interval and a
+p-value, and one marker for a missing value, :data:`MISSING` (a dash: it reads the same in a
+table cell and in a sentence).
 """
 
 from __future__ import annotations
 
 import html
 import math
+import numbers
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -49,10 +52,11 @@ def image(filename: str, caption: str) -> Block:
 
 
 def _md_cell(value: Any) -> str:
-    return "" if missing(value) else str(value).replace("|", "\\|").replace("\n", " ")
+    return MISSING if missing(value) else str(value).replace("|", "\\|").replace("\n", " ")
 
 
-def _md_table(df: pd.DataFrame) -> str:
+def markdown_table(df: pd.DataFrame) -> str:
+    """A DataFrame as a Markdown table (cells as ``str``, missing values as :data:`MISSING`)."""
     if df.empty:
         return "_(no rows)_"
     head = "| " + " | ".join(_md_cell(c) for c in df.columns) + " |"
@@ -72,7 +76,7 @@ def render_markdown(blocks: Sequence[Block]) -> str:
         elif b.kind == "list":
             out.append("\n".join(f"- {item}" for item in b.items))
         elif b.kind == "table":
-            out.append(_md_table(b.table))
+            out.append(markdown_table(b.table))
         elif b.kind == "img":
             out.append(f"![{b.text}]({b.items[0]})\n\n_{b.text}_")
     return "\n\n".join(out) + "\n"
@@ -107,7 +111,7 @@ def render_html(blocks: Sequence[Block], title: str) -> str:
             if b.table.empty:
                 body.append("<p><em>(no rows)</em></p>")
             else:
-                body.append(b.table.to_html(index=False, border=0, na_rep="", escape=True))
+                body.append(b.table.to_html(index=False, border=0, na_rep=MISSING, escape=True))
         elif b.kind == "img":
             src, cap = html.escape(b.items[0]), html.escape(b.text)
             body.append(f'<figure><img src="{src}" alt="{cap}">'
@@ -123,26 +127,39 @@ def render_html(blocks: Sequence[Block], title: str) -> str:
 # --------------------------------------------------------------------------- formatting
 
 
+MISSING = "-"   # the one marker of a missing value, in every report
+
+
 def missing(value: Any) -> bool:
+    """None, pandas' NA, or a NaN of any float type."""
     if value is None or value is pd.NA:
         return True
-    return isinstance(value, float) and math.isnan(value)
+    return isinstance(value, numbers.Real) and math.isnan(value)
 
 
-def pct(x: float) -> str:
-    return "" if missing(x) else f"{100 * x:.1f}%"
+def number(x: Any, spec: str = "g") -> str:
+    """``x`` formatted by the format ``spec`` (``".1f"``, ``".2g"``...), or :data:`MISSING`."""
+    return MISSING if missing(x) else format(x, spec)
 
 
-def interval(x: float, low: float, high: float, unit: str) -> str:
+def pct(x: Any, digits: int = 1, unit: str = "%", sign: str = "") -> str:
+    """A fraction in percent: ``pct(0.8123) == "81.2%"``; ``unit=""`` for the bare number (as
+    inside an interval's brackets), ``unit=" pp"`` for a difference in percentage points,
+    ``sign="+"`` to sign it.  :data:`MISSING` for a missing value."""
+    return MISSING if missing(x) else f"{100 * x:{sign}.{digits}f}{unit}"
+
+
+def interval(x: Any, low: Any, high: Any, unit: str) -> str:
+    """``"81.2% [77.0, 85.0]"``: a fraction and its interval in percent (the unit once)."""
     if missing(x):
-        return ""
-    scale = 100.0
-    return f"{scale * x:.1f}{unit} [{scale * low:.1f}, {scale * high:.1f}]"
+        return MISSING
+    return f"{pct(x, 1, unit)} [{pct(low, 1, '')}, {pct(high, 1, '')}]"
 
 
-def p_text(p: float) -> str:
+def p_text(p: Any) -> str:
+    """A p-value to two significant digits, ``"<0.0001"`` below that."""
     if missing(p):
-        return ""
+        return MISSING
     return "<0.0001" if p < 1e-4 else f"{p:.2g}"
 
 
@@ -166,7 +183,7 @@ def present(df: pd.DataFrame, ci: str = "95% CI") -> pd.DataFrame:
         elif c.startswith("share") or c.endswith("_rate") or c == "share":
             out[c] = [pct(x) for x in df[c]]
         elif pd.api.types.is_float_dtype(df[c]):
-            out[c] = ["" if missing(x) else f"{x:.3g}" for x in df[c]]
+            out[c] = [number(x, ".3g") for x in df[c]]
         else:
-            out[c] = ["" if missing(x) else str(x) for x in df[c]]
+            out[c] = [MISSING if missing(x) else str(x) for x in df[c]]
     return out.reset_index(drop=True)
