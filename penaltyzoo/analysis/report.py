@@ -1,6 +1,7 @@
 """The run report: ``report.md``, a self-contained ``report.html`` and PNG figures of one or
 more runs' trial records, built with the report kit (:mod:`penaltyzoo.analysis.report_kit`)
-from the tables of :mod:`penaltyzoo.analysis.tables` and the figures of
+from the tables of :mod:`penaltyzoo.analysis.tables` (rates, the side test, its verdicts,
+kickers) and the figures of
 :mod:`penaltyzoo.analysis.figures`.
 """
 
@@ -15,12 +16,19 @@ from typing import Any
 
 import pandas as pd
 
-from penaltyzoo.analysis import tables as analysis
 from penaltyzoo.analysis.figures import (
     plot_goals_along_line,
     plot_outcome_shares,
     plot_save_rate_by_angle,
     plot_side_bias_by_phase,
+)
+from penaltyzoo.analysis.kickers import kicker_table
+from penaltyzoo.analysis.rates import (
+    angle_table,
+    band_table,
+    outcome_table,
+    save_table,
+    side_table,
 )
 from penaltyzoo.analysis.report_kit import (
     Block,
@@ -33,7 +41,8 @@ from penaltyzoo.analysis.report_kit import (
     render_markdown,
     table,
 )
-from penaltyzoo.analysis.tables import side_bias, verdict_text
+from penaltyzoo.analysis.side_test import TEST_NAMES, side_bias
+from penaltyzoo.analysis.verdicts import verdict_text
 
 DEFAULT_GOAL_WIDTH = 14.02  # m, RoboCup 2D goal width, used when a run's summary lacks one
 
@@ -106,7 +115,7 @@ def _phases(df: pd.DataFrame) -> list:
 
 
 def _outcomes_wide(df: pd.DataFrame) -> pd.DataFrame:
-    t = analysis.outcome_table(df)
+    t = outcome_table(df)
     return present(t[["outcome", "count", "share"]])
 
 
@@ -139,12 +148,12 @@ def _run_blocks(run: RunData, df: pd.DataFrame, bias_row: pd.Series, opts: dict,
     blocks += [
         heading(3, "Outcomes"), table(_outcomes_wide(df)),
         heading(3, "Save rate by side"),
-        table(present(analysis.side_table(df, centre_half_width=opts["chw"]))),
+        table(present(side_table(df, centre_half_width=opts["chw"]))),
         heading(3, f"Save rate by band of the goal line ({opts['band']:g} m)"),
-        table(present(analysis.band_table(df, opts["band"]).drop(columns=_DROP,
+        table(present(band_table(df, opts["band"]).drop(columns=_DROP,
                                                                   errors="ignore"))),
         heading(3, "Kickers"),
-        table(present(analysis.kicker_table(df, alpha=opts["alpha"], test=opts["test"],
+        table(present(kicker_table(df, alpha=opts["alpha"], test=opts["test"],
                                              centre_half_width=opts["chw"])
                        [["kicker", *_KICKER_COLUMNS]], ci)),
     ]
@@ -154,7 +163,7 @@ def _run_blocks(run: RunData, df: pd.DataFrame, bias_row: pd.Series, opts: dict,
 
 
 def _comparison(all_df: pd.DataFrame, bias: pd.DataFrame, ci: str) -> pd.DataFrame:
-    rates = analysis.save_table(all_df, by="run")
+    rates = save_table(all_df, by="run")
     cols = ["run", "shots", "on_target", "save_rate", "save_rate_low", "save_rate_high",
             "overall_save_rate", "overall_save_rate_low", "overall_save_rate_high"]
     merged = rates[cols].merge(
@@ -174,7 +183,7 @@ def _figures(frames: dict[str, pd.DataFrame], runs: Sequence[RunData],
         ("goals_along_line", plot_goals_along_line(goals, widths, out_dir / "goals_along_line.png"),
          "Goals conceded along the goal line (seen from the kicker; black lines: posts)"),
         ("save_rate_by_angle",
-         plot_save_rate_by_angle(analysis.angle_table(all_df, opts["angle"], by="run"),
+         plot_save_rate_by_angle(angle_table(all_df, opts["angle"], by="run"),
                                  out_dir / "save_rate_by_angle.png"),
          f"Save rate on target by shot angle ({opts['angle']:g} deg bins, 95% Wilson intervals)"),
     ]
@@ -185,10 +194,26 @@ def _figures(frames: dict[str, pd.DataFrame], runs: Sequence[RunData],
                      f"Side bias per phase: save rate left - right with Newcombe intervals "
                      f"({opts['ci']})"))
     figs.append(("outcome_shares",
-                 plot_outcome_shares(analysis.outcome_table(all_df, by="run"),
+                 plot_outcome_shares(outcome_table(all_df, by="run"),
                                      out_dir / "outcome_shares.png"),
                  "Outcome shares per run"))
     return figs
+
+
+def _opening(runs: Sequence[RunData], title: str, header_lines: list[str] | None,
+             test: str, alpha: float) -> list[Block]:
+    """The title, the provenance list and the paragraph that says how to read the numbers."""
+    header = [f"Command: `{shlex.join(sys.argv)}`"] if header_lines is None else header_lines
+    # Lines may come already bulleted (provenance.header_lines); the list adds its own bullet.
+    header = [line[2:] if line.startswith(("- ", "* ")) else line for line in header]
+    return [heading(1, title), bullets((
+        *header, "Runs: " + ", ".join(f"`{r.name}`" for r in runs))), paragraph(
+        "Sides are named from the keeper's point of view (+y = the keeper's left). The save "
+        "rate on target counts only shots on target (not wide, not off the post), so a "
+        "kicker's misses do not flatter the keeper; the overall save rate counts every "
+        f"non-goal. Side bias = save rate left - right, tested with "
+        f"{TEST_NAMES[test]} at alpha = {alpha:g}; a weak side is named only when the "
+        "(Holm-adjusted) p-value is below alpha.")]
 
 
 def write_report(
@@ -222,18 +247,7 @@ def write_report(
     all_df = pd.concat(frames.values(), ignore_index=True)
     bias = side_bias(all_df, by="run", alpha=alpha, test=test,
                      centre_half_width=centre_half_width)
-    header = [f"Command: `{shlex.join(sys.argv)}`"] if header_lines is None else header_lines
-    # Lines may come already bulleted (provenance.header_lines); the list adds its own bullet.
-    header = [line[2:] if line.startswith(("- ", "* ")) else line for line in header]
-    blocks = [heading(1, title), bullets((
-        *header, "Runs: " + ", ".join(f"`{r.name}`" for r in runs)))]
-    blocks.append(paragraph(
-        "Sides are named from the keeper's point of view (+y = the keeper's left). The save "
-        "rate on target counts only shots on target (not wide, not off the post), so a "
-        "kicker's misses do not flatter the keeper; the overall save rate counts every "
-        f"non-goal. Side bias = save rate left - right, tested with "
-        f"{analysis.TEST_NAMES[test]} at alpha = {alpha:g}; a weak side is named only when the "
-        "(Holm-adjusted) p-value is below alpha."))
+    blocks = _opening(runs, title, header_lines, test, alpha)
     multi = len(runs) > 1
     if multi:
         blocks += [heading(2, "Comparison of runs"),
