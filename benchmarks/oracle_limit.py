@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from penaltyzoo.studies.thesis import oracle_limit
+from penaltyzoo.studies.limits import oracle_limit
 
 
 def main() -> None:

@@ -9,18 +9,23 @@ a fresh, differently seeded env: the protocol of our own keeper, so the two comp
     ...         env_kwargs=dict(preset="hfo_code", keeper_observation="kinematic",
     ...                         keeper_reward="shaped"))             # doctest: +SKIP
 
+:func:`run_peers` runs every variant under every seed in the package's process pool
+(:func:`penaltyzoo.core.pool.process_pool`: spawned workers, one torch thread each).
 Stable-Baselines3 is an optional dependency (``pip install 'penaltyzoo[sb3]'``), imported only
 when a run starts.
 """
 
 from __future__ import annotations
 
+import os
 import time
+from collections.abc import Sequence
 from typing import Any
 
 import gymnasium as gym
 
 from penaltyzoo.core.outcomes import MISSES
+from penaltyzoo.core.pool import process_pool
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.play import gym_views  # noqa: F401  (registers penaltyzoo/Keeper-v0)
 
@@ -50,6 +55,10 @@ SB3_VARIANTS: dict[str, dict[str, Any]] = {
 }
 
 ENV_ID = "penaltyzoo/Keeper-v0"
+# SB3 sizes its exploration schedule by total_timesteps: a cap near the steps the trial budget
+# takes (a trial of the hfo_code preset lasts about 16 cycles) makes it explore for the run it
+# gets.
+SB3_STEPS_PER_TRIAL = 16
 
 
 def _import_sb3() -> Any:
@@ -155,3 +164,19 @@ def run_sb3(variant: str, seed: int, env_kwargs: dict[str, Any], budget_trials: 
         "wall_seconds": wall_seconds,
         "train_seconds": train_seconds,
     }
+
+
+def _peer_job(job: tuple[str, int, dict[str, Any], int]) -> dict[str, Any]:
+    variant, seed, env_kwargs, budget = job
+    return run_sb3(variant, seed, env_kwargs, budget_trials=budget, eval_trials=1000,
+                   total_timesteps=budget * SB3_STEPS_PER_TRIAL)
+
+
+def run_peers(seeds: Sequence[int], env_kwargs: dict[str, Any], budget_trials: int,
+              workers: int | None = None) -> list[dict[str, Any]]:
+    """Every variant of :data:`SB3_VARIANTS` under every seed (variant by variant), each to
+    criterion or ``budget_trials`` then 1000 greedy trials, its exploration sized by
+    :data:`SB3_STEPS_PER_TRIAL`; in ``workers`` spawned processes (default: one a core)."""
+    jobs = [(v, s, dict(env_kwargs), budget_trials) for v in SB3_VARIANTS for s in seeds]
+    with process_pool(workers or os.cpu_count() or 1) as pool:
+        return list(pool.map(_peer_job, jobs))

@@ -1,0 +1,68 @@
+"""What the reproduction measured, and how its report writes a config's numbers.
+
+:class:`Results` holds every measurement the report reads (named, so that the report's
+builders take one argument, not eleven); the ``*_text`` functions write a config's aggregate
+(:func:`penaltyzoo.train.experiment.aggregate`) the one way every table and sentence of the
+report shows it, with the report kit's formatters.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from penaltyzoo.analysis.report_kit import markdown_table, number, pct
+from penaltyzoo.studies.thesis_plan import Plan
+
+
+@dataclass
+class Results:
+    """Everything the reproduction measured, as its report reads it."""
+
+    runs: Path                                  # the run folders: <runs>/<config>/seed<k>/
+    seeds: list[int]
+    aggs: dict[str, dict[str, Any]]             # config -> its aggregate over the seeds
+    by_config: dict[str, list[dict[str, Any]]]  # config -> its runs' summaries
+    oracle: dict[str, Any]                      # limits.oracle_limit
+    ceiling: dict[str, Any]                     # limits.binned_ceiling
+    peers: list[dict[str, Any]]                 # sb3_peer.run_peers (empty without SB3)
+    plan: Plan
+    command: str = ""
+
+
+def trials_text(agg: dict[str, Any], i: int | None = None) -> str:
+    """Trials to criterion, in all (``i`` None) or in phase ``i``: the mean (median, IQR;
+    passes/runs), or how it failed."""
+    if i is None:
+        med, q1, q3, mean = (agg["total_trials_median"], agg["total_trials_q1"],
+                             agg["total_trials_q3"], agg["total_trials_mean"])
+        passed = agg["runs"] - agg["failures"]
+    else:
+        ph = agg["phases"][i]
+        med, q1, q3, mean, passed = (ph["trials_median"], ph["trials_q1"], ph["trials_q3"],
+                                     ph["trials_mean"], ph["passed"])
+    if not passed:
+        return f"failed ({agg['runs']}/{agg['runs']})" if i is None else "never passed"
+    return (f"{number(mean, '.0f')} (median {number(med, '.0f')}, IQR {number(q1, '.0f')}-"
+            f"{number(q3, '.0f')}; {passed}/{agg['runs']})")
+
+
+def accuracy_text(agg: dict[str, Any]) -> str:
+    """The mean accuracy over seeds with its 95% t interval, clipped to [0, 1]."""
+    lo, hi = agg["accuracy_ci95"]
+    lo, hi = max(lo, 0.0), min(hi, 1.0)          # a t interval knows nothing of [0, 1]
+    return f"{pct(agg['accuracy_mean'])} [{pct(lo)}, {pct(hi)}]"
+
+
+def passed_text(agg: dict[str, Any]) -> str:
+    """Runs that reached the criterion, of all runs."""
+    return f"{agg['runs'] - agg['failures']}/{agg['runs']}"
+
+
+def md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """Rows of text cells as a Markdown table (the report kit's)."""
+    return markdown_table(pd.DataFrame([list(r) for r in rows], columns=list(header)))
