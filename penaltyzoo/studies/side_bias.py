@@ -20,7 +20,10 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from scipy.stats import fisher_exact, spearmanr
 
+from penaltyzoo.analysis.figures import pyplot, save_figure
+from penaltyzoo.analysis.report_kit import markdown_table, number, pct
 from penaltyzoo.analysis.stats import mean_ci, wilson_interval
 from penaltyzoo.analysis.tables import side_bias
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
@@ -158,10 +161,6 @@ def run_study(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
 # --------------------------------------------------------------------------- the report
 
 
-def _pct(x: float) -> str:
-    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.1f}%"
-
-
 def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
     roles = {name: (role, desc) for name, role, desc, _ in VARIANTS}
     roles["beyond"] = ("remedy", "the beyond keeper (configs/beyond-sparse-curriculum.toml)")
@@ -175,27 +174,18 @@ def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
         bhi, shi = min(bhi, 1.0), min(shi, 1.0)
         out.append({
             "variant": name, "role": roles[name][0], "what": roles[name][1],
-            "one-sided seeds": f"{k}/{n} ({_pct(k / n)} [{_pct(lo)}, {_pct(hi)}])",
+            "one-sided seeds": f"{k}/{n} ({pct(k / n)} [{pct(lo)}, {pct(hi)}])",
             "weak left / right": f"{int((g['weak_side'] == 'left').sum())} / "
                                  f"{int((g['weak_side'] == 'right').sum())}",
-            "mean |bias index|": f"{_pct(m)} [{_pct(blo)}, {_pct(bhi)}]",
-            "mean save rate": f"{_pct(sm)} [{_pct(slo)}, {_pct(shi)}]",
-            "mean dead units, last layer": _pct(float(g["dead_units_last"].mean())),
-            "mean top greedy action share": _pct(float(g["top_action_share"].mean())),
+            "mean |bias index|": f"{pct(m)} [{pct(blo)}, {pct(bhi)}]",
+            "mean save rate": f"{pct(sm)} [{pct(slo)}, {pct(shi)}]",
+            "mean dead units, last layer": pct(float(g["dead_units_last"].mean())),
+            "mean top greedy action share": pct(float(g["top_action_share"].mean())),
         })
     return pd.DataFrame(out)
 
 
-def _md_table(df: pd.DataFrame) -> str:
-    cols = list(df.columns)
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in df.itertuples(index=False)]
-    return "\n".join(lines)
-
-
 def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
-    from penaltyzoo.analysis.figures import pyplot, save_figure
-
     plt = pyplot()
     names = list(dict.fromkeys(df["variant"]))
     fig, ax = plt.subplots(figsize=(9, 4))
@@ -213,8 +203,6 @@ def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
 
 
 def _figure_dead(df: pd.DataFrame, path: Path) -> Path:
-    from penaltyzoo.analysis.figures import pyplot, save_figure
-
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.scatter(df["dead_units_last"], df["bias"].abs(), s=14)
@@ -230,16 +218,14 @@ def _one_sided(g: pd.DataFrame) -> int:
 
 def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
     """The report's sentences, each one following from the numbers it quotes."""
-    from scipy.stats import fisher_exact, spearmanr
-
     def v(name: str) -> pd.DataFrame:
         return df[df["variant"] == name]
 
     def summary(name: str) -> str:
         g = v(name)
         return (f"{_one_sided(g)} of {len(g)} one-sided, mean |bias index| "
-                f"{_pct(float(g['bias'].abs().mean()))}, mean save rate "
-                f"{_pct(float(g['save_rate'].mean()))}")
+                f"{pct(float(g['bias'].abs().mean()))}, mean save rate "
+                f"{pct(float(g['save_rate'].mean()))}")
 
     lines = [f"- **How often.** The thesis-faithful curriculum: {summary('baseline')}. The "
              f"keeper that learns: {summary('learning')}."]
@@ -253,8 +239,8 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
         lines.append(
             f"- **An uneven shot distribution** ({keeper} keeper, kickers 5 degrees to its "
             f"left): weak left / right {ul} / {ur}, against {bl} / {br} without the shift "
-            f"(Fisher p = {p_shift:.2g}); mean bias index {_pct(float(u['bias'].mean()))} "
-            f"against {_pct(float(b['bias'].mean()))}. "
+            f"(Fisher p = {number(p_shift, '.2g')}); mean bias index "
+            f"{pct(float(u['bias'].mean()))} against {pct(float(b['bias'].mean()))}. "
             + ("The weak side follows the shots: the guess holds." if follows else
                "The weak side does not follow the shots at this number of seeds."))
     for keeper, wide in (("baseline", "wide-network"), ("learning", "learning-wide-network")):
@@ -265,9 +251,10 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
                       if len(top) > 2 else (math.nan, math.nan))
     lines.append(
         f"- **Collapse.** Across all {len(valid)} DQN runs, |bias index| against the share of "
-        f"dead units in the last hidden layer: Spearman's rho = {rho:.2f} (p = {p_rho:.2g}); "
+        f"dead units in the last hidden layer: Spearman's rho = {number(rho, '.2f')} "
+        f"(p = {number(p_rho, '.2g')}); "
         f"against the share of states whose greedy action is the keeper's most common one: "
-        f"rho = {rho_top:.2f} (p = {p_top:.2g}). "
+        f"rho = {number(rho_top, '.2f')} (p = {number(p_top, '.2g')}). "
         + ("A keeper that answers most states with one action saves one side's shots and few of "
            "the other's." if p_top < ALPHA and rho_top > 0 else
            "Neither association is significant at this number of runs."
@@ -285,8 +272,6 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
 
 def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
                     command: str, commits: str = "") -> Path:
-    from scipy.stats import spearmanr
-
     fig_dir = out / "side-bias"
     fig_dir.mkdir(parents=True, exist_ok=True)
     table = _summary_table(df)
@@ -315,13 +300,13 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
            f"test of the left and right save rates on target is significant at {ALPHA}; the bias "
            "index is the left save rate minus the right one. Sides are the keeper's own (its "
            "left is +y).", ""]
-    md += ["## The answer in numbers", "", _md_table(table), ""]
+    md += ["## The answer in numbers", "", markdown_table(table), ""]
     md += _findings(df, base, valid, rho, p_rho, remedy_runs, after)
     f1 = _figure_bias(df, fig_dir / "bias-per-seed.png")
     f2 = _figure_dead(df, fig_dir / "dead-units-vs-bias.png")
     md += ["## Figures", "", f"![bias per seed]({fig_dir.name}/{f1.name})", "",
            f"![dead units and bias]({fig_dir.name}/{f2.name})", ""]
-    md += ["## Per seed", "", _md_table(df.drop(columns=["probe"]).round(3)), ""]
+    md += ["## Per seed", "", markdown_table(df.drop(columns=["probe"]).round(3)), ""]
     path = out / "side-bias.md"
     path.write_text("\n".join(md) + "\n", encoding="utf-8")
     (runs / "side-bias-table.json").write_text(json.dumps(table.to_dict("records"), indent=2))
