@@ -1,8 +1,14 @@
 """A finished league's report: ``league.md`` and its figures, written from the league's saved
-``summary.json`` and records (never from the live league)."""
+``summary.json``, ``state.json`` (its entries) and records (never from the live league).
+
+One builder a section: the opening, the headline, the run generation by generation, the
+payoff matrix, the ratings, the scenario check and the sides of the latest keeper; each reads
+the saved summary and returns report-kit blocks.
+"""
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -10,19 +16,105 @@ from typing import Any
 
 import pandas as pd
 
+from penaltyzoo.analysis.figures import payoff_heatmap, pyplot, save_figure
+from penaltyzoo.analysis.gametheory import Payoff
+from penaltyzoo.analysis.report_kit import (
+    MISSING,
+    Block,
+    bullets,
+    heading,
+    image,
+    number,
+    p_text,
+    paragraph,
+    pct,
+    present,
+    render_markdown,
+    table,
+)
+from penaltyzoo.analysis.tables import side_table
+from penaltyzoo.core.provenance import header_lines
+from penaltyzoo.play.records import read_records
 
-def _pct(x: Any) -> str:
-    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:.1f}%"
+Summary = Mapping[str, Any]
 
 
 def _gap(value: Any, guaranteed: Any) -> str:
+    """How far below ``value`` a guarantee is, in percentage points."""
     if value is None or guaranteed is None:
-        return "n/a"
-    return f"{100 * (value - guaranteed):.1f} pp"
+        return MISSING
+    return pct(value - guaranteed, 1, " pp")
 
 
-def _pp(x: Any) -> str:
-    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{100 * x:+.1f} pp"
+def _bullets(items: Sequence[str]) -> Block:
+    # lines may come already bulleted (provenance.header_lines); the list adds its own bullet
+    return bullets([line[2:] if line.startswith("- ") else line for line in items])
+
+
+# --------------------------------------------------------------------------- the opening
+
+
+def _opening(s: Summary) -> list[Block]:
+    return [heading(1, f"League `{s['config']}`"), _bullets(header_lines(s["provenance"])),
+            paragraph(
+        f"{s['generations']} generations, {s['trials']} trials, {s['entries']} frozen entries. "
+        "Payoffs are keeper save rates counting every non-goal (a miss counts for the keeper). "
+        "Exploitability = how far the best-responding entry of the other population moves the "
+        "save rate past the league's Nash value.")]
+
+
+def _keeper_line(what: str, t: Mapping[str, Any], bias: str | None) -> str:
+    return (f"{what} `{t['entry']}`: exploitability **{pct(t['exploitability'])}**; "
+            f"saves {pct(t['vs_nash'])} against the league's Nash kickers, "
+            f"{pct(t['worst_case'])} against the league's best kicker for it, "
+            f"{pct(t.get('worst_case_all'))} against the best of every kicker; "
+            f"{bias or 'no side-bias test'}")
+
+
+def _headline_lines(s: Summary) -> list[str]:
+    h = s["headline"]
+    lines = [f"League value (Nash save rate of the league's game): **{pct(h['value'])}**",
+             "The league's keeper mixture guarantees "
+             f"**{pct(h.get('keeper_mix_worst_case_all'))}** against every kicker evaluated "
+             "(league, held-out and probe kickers): "
+             f"{_gap(h.get('value'), h.get('keeper_mix_worst_case_all'))} below the value, "
+             "which is what a kicker from outside the league could still take off it"]
+    if s.get("scenario_check"):
+        lines.append(f"Reference: the scripted oracles of the scenario check, mixed at Nash, "
+                     f"guarantee {pct(s['scenario_check']['value'])} (below)")
+    if h.get("latest_keeper"):
+        lines.append(_keeper_line("Latest keeper", {
+            "entry": h["latest_keeper"], "exploitability": h["latest_keeper_exploitability"],
+            "vs_nash": h.get("latest_keeper_vs_nash"), "worst_case": h["latest_keeper_worst_case"],
+            "worst_case_all": h.get("latest_keeper_worst_case_all")},
+            h.get("latest_keeper_side_bias")))
+    for item in s.get("held_out", []):
+        if item["population"] == "keeper":
+            lines.append(_keeper_line(f"Held-out keeper ({item['learner']}, never in the pool)",
+                                      item, item.get("side_bias")))
+    if h.get("latest_kicker"):
+        lines.append(f"Latest kicker `{h['latest_kicker']}`: exploitability "
+                     f"**{pct(h['latest_kicker_exploitability'])}** (the league's best keeper "
+                     f"for it saves {pct(h['latest_kicker_worst_case'])}; the Nash keepers "
+                     f"save {pct(h.get('latest_kicker_vs_nash'))})")
+    return lines
+
+
+def _headline(s: Summary) -> list[Block]:
+    mix = pd.DataFrame(
+        [{"population": "keeper", **r} for r in s["keeper_mixture"]]
+        + [{"population": "kicker", **r} for r in s["kicker_mixture"]])
+    if not mix.empty:
+        mix["weight"] = mix["weight"].map(lambda w: number(w, ".3f"))
+    return [heading(2, "Headline"), _bullets(_headline_lines(s)), paragraph(
+        "A frozen snapshot is a pure strategy (a DQN keeper plays greedily once frozen, a bandit "
+        "kicker takes its best shot). In a game without a pure saddle point every pure keeper "
+        "has a shot it cannot stop, and its exploitability is the whole value; what a league "
+        "can make unexploitable is its mixture, so both are tracked below."),
+        paragraph("Nash mixtures of the league (entries with weight > 0):"), table(mix)]
+
+
+# --------------------------------------------------------------------------- over the run
 
 
 def _plot_history(rows: list[dict[str, Any]], keepers: Sequence[str], learners: Sequence[str],
@@ -30,8 +122,6 @@ def _plot_history(rows: list[dict[str, Any]], keepers: Sequence[str], learners: 
     """Left: the league's value, what its keeper mixture guarantees, and how each keeper
     learner's latest snapshot fares against the league's Nash kickers.  Right: exploitability
     of each learner's latest snapshot."""
-    from penaltyzoo.analysis.figures import pyplot, save_figure
-
     plt = pyplot()
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 3.8))
     gens = [r["generation"] for r in rows]
@@ -60,204 +150,78 @@ def _plot_history(rows: list[dict[str, Any]], keepers: Sequence[str], learners: 
 
 
 def _side_cell(r: Mapping[str, Any], name: str) -> str:
-    from penaltyzoo.analysis.report_kit import p_text
-
     p = r.get(f"{name}.side_bias_p", math.nan)
     if p is None or math.isnan(p):
-        return ""
+        return MISSING
     weak = r.get(f"{name}.weak_side", "")
-    return (f"{_pp(r[f'{name}.side_bias'])} (p {p_text(p)}"
+    return (f"{pct(r[f'{name}.side_bias'], 1, ' pp', '+')} (p {p_text(p)}"
             + (f", weak {weak}" if weak not in ("", "none") else "") + ")")
 
 
-def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) -> Path:
-    """``league.md`` with its figures (``league_exploitability.png``, ``league_payoff.png``,
-    ``league_payoff_shots.png`` with probes) and the whole payoff matrix
-    (``league_payoff.csv``) from a finished league's folder; returns the Markdown's path."""
-    import json
-
-    from penaltyzoo.analysis.figures import payoff_heatmap
-    from penaltyzoo.analysis.report_kit import heading, image, paragraph, render_markdown, table
-    from penaltyzoo.core.provenance import header_lines
-    from penaltyzoo.play.records import read_records
-
-    run_dir = Path(run_dir)
-    summary_path = run_dir / "summary.json"
-    if not summary_path.is_file():
-        raise FileNotFoundError(f"{run_dir} has no summary.json: the league has not finished "
-                                "(run `penaltyzoo league` on its config to resume it)")
-    s = json.loads(summary_path.read_text(encoding="utf-8"))
-    records = read_records(run_dir)
-    out = Path(out_dir) if out_dir else run_dir
-    out.mkdir(parents=True, exist_ok=True)
-    h = s["headline"]
-    blocks = [heading(1, f"League `{s['config']}`"), _list_block(header_lines(s["provenance"]))]
-    blocks.append(paragraph(
-        f"{s['generations']} generations, {s['trials']} trials, {s['entries']} frozen entries. "
-        "Payoffs are keeper save rates counting every non-goal (a miss counts for the keeper). "
-        "Exploitability = how far the best-responding entry of the other population moves the "
-        "save rate past the league's Nash value."))
-    blocks.append(heading(2, "Headline"))
-    lines = [f"League value (Nash save rate of the league's game): **{_pct(h['value'])}**",
-             "The league's keeper mixture guarantees "
-             f"**{_pct(h.get('keeper_mix_worst_case_all'))}** against every kicker evaluated "
-             "(league, held-out and probe kickers): "
-             f"{_gap(h.get('value'), h.get('keeper_mix_worst_case_all'))} below the value, "
-             "which is what a kicker from outside the league could still take off it"]
-    check = s.get("scenario_check")
-    if check:
-        lines.append(f"Reference: the scripted oracles of the scenario check, mixed at Nash, "
-                     f"guarantee {_pct(check['value'])} (below)")
-
-    def keeper_line(what: str, t: Mapping[str, Any], bias: str | None) -> str:
-        return (f"{what} `{t['entry']}`: exploitability **{_pct(t['exploitability'])}**; "
-                f"saves {_pct(t['vs_nash'])} against the league's Nash kickers, "
-                f"{_pct(t['worst_case'])} against the league's best kicker for it, "
-                f"{_pct(t.get('worst_case_all'))} against the best of every kicker; "
-                f"{bias or 'no side-bias test'}")
-
-    if h.get("latest_keeper"):
-        lines.append(keeper_line("Latest keeper", {
-            "entry": h["latest_keeper"], "exploitability": h["latest_keeper_exploitability"],
-            "vs_nash": h.get("latest_keeper_vs_nash"), "worst_case": h["latest_keeper_worst_case"],
-            "worst_case_all": h.get("latest_keeper_worst_case_all")},
-            h.get("latest_keeper_side_bias")))
-    for item in s.get("held_out", []):
-        if item["population"] == "keeper":
-            lines.append(keeper_line(f"Held-out keeper ({item['learner']}, never in the pool)",
-                                     item, item.get("side_bias")))
-    if h.get("latest_kicker"):
-        lines.append(f"Latest kicker `{h['latest_kicker']}`: exploitability "
-                     f"**{_pct(h['latest_kicker_exploitability'])}** (the league's best keeper "
-                     f"for it saves {_pct(h['latest_kicker_worst_case'])}; the Nash keepers "
-                     f"save {_pct(h.get('latest_kicker_vs_nash'))})")
-    blocks.append(_list_block(lines))
-    blocks.append(paragraph(
-        "A frozen snapshot is a pure strategy (a DQN keeper plays greedily once frozen, a bandit "
-        "kicker takes its best shot). In a game without a pure saddle point every pure keeper "
-        "has a shot it cannot stop, and its exploitability is the whole value; what a league "
-        "can make unexploitable is its mixture, so both are tracked below."))
-    blocks.append(paragraph("Nash mixtures of the league (entries with weight > 0):"))
-    mix = pd.DataFrame(
-        [{"population": "keeper", **r} for r in s["keeper_mixture"]]
-        + [{"population": "kicker", **r} for r in s["kicker_mixture"]])
-    if not mix.empty:
-        mix["weight"] = mix["weight"].map(lambda w: f"{w:.3f}")
-    blocks.append(table(mix))
-
-    blocks.append(heading(2, "Over the run"))
-    hist = s["history"]
+def _learners(hist: list[dict[str, Any]]) -> tuple[list[str], list[str]]:
+    """The learners of the history, and those of them that are keepers."""
     learners = list(dict.fromkeys(k.split(".")[0] for r in hist for k in r
                                   if k.endswith(".exploitability")))
     keepers = [name for name in learners if any(f"{name}.worst_case_all" in r
                                                 and not math.isnan(r[f"{name}.worst_case_all"])
                                                 for r in hist)]
-    fig = _plot_history(hist, keepers, learners, out / "league_exploitability.png")
-    blocks.append(image(fig.name, "Left: the league's value, the guaranteed save rate of its "
-                                 "keeper mixture, and each keeper learner's latest snapshot "
-                                 "against the league's Nash kickers. Right: exploitability of "
-                                 "each learner's latest snapshot. Both on the league as it "
-                                 "stood at that generation."))
-    table_rows = []
+    return learners, keepers
+
+
+def _history_table(hist: list[dict[str, Any]], learners: Sequence[str],
+                   keepers: Sequence[str]) -> pd.DataFrame:
+    rows = []
     for r in hist:
         row = {"gen": r["generation"], "league": f"{r['league_keepers']}x{r['league_kickers']}",
-               "value": _pct(r["value"]), "mixture guarantees": _pct(
-                   r["keeper_mix_worst_case_all"])}
+               "value": pct(r["value"]), "mixture guarantees": pct(r["keeper_mix_worst_case_all"])}
         for name in learners:
             if f"{name}.entry" not in r:
                 continue
             row[name] = r[f"{name}.entry"]
-            row[f"{name} expl."] = _pct(r[f"{name}.exploitability"])
+            row[f"{name} expl."] = pct(r[f"{name}.exploitability"])
             if name in keepers:
-                row[f"{name} vs Nash"] = _pct(r[f"{name}.vs_nash"])
+                row[f"{name} vs Nash"] = pct(r[f"{name}.vs_nash"])
                 row[f"{name} side bias"] = _side_cell(r, name)
-        table_rows.append(row)
-    blocks.append(paragraph("Per generation at which entries joined: the league then (keepers x "
-                     "kickers in the pool), its value, what its keeper mixture guarantees; each "
-                     "learner's latest snapshot, its exploitability, for keepers the save rate "
-                     "against the Nash kickers and the side bias (save rate left - right on "
-                     "target, Fisher's test) over its evaluation matches."))
-    blocks.append(table(pd.DataFrame(table_rows)))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _history_said(hist: list[dict[str, Any]], keepers: Sequence[str]) -> str:
+    first, last = hist[0], hist[-1]
+    said = [f"From generation {first['generation']} to {last['generation']} the league's "
+            f"value went from {pct(first['value'])} to {pct(last['value'])} and what its "
+            f"keeper mixture guarantees from {pct(first['keeper_mix_worst_case_all'])} to "
+            f"{pct(last['keeper_mix_worst_case_all'])}."]
+    for name in keepers:
+        best = max(r[f"{name}.worst_case_all"] for r in hist if f"{name}.worst_case_all" in r)
+        said.append(f"The most any latest snapshot of `{name}` guaranteed against every "
+                    f"kicker was {pct(best)}.")
+    return " ".join(said)
+
+
+def _over_the_run(s: Summary, out: Path) -> list[Block]:
+    hist = s["history"]
+    learners, keepers = _learners(hist)
+    fig = _plot_history(hist, keepers, learners, out / "league_exploitability.png")
+    blocks = [heading(2, "Over the run"), image(
+        fig.name, "Left: the league's value, the guaranteed save rate of its keeper mixture, "
+        "and each keeper learner's latest snapshot against the league's Nash kickers. Right: "
+        "exploitability of each learner's latest snapshot. Both on the league as it stood at "
+        "that generation."), paragraph(
+        "Per generation at which entries joined: the league then (keepers x kickers in the "
+        "pool), its value, what its keeper mixture guarantees; each learner's latest snapshot, "
+        "its exploitability, for keepers the save rate against the Nash kickers and the side "
+        "bias (save rate left - right on target, Fisher's test) over its evaluation matches."),
+        table(_history_table(hist, learners, keepers))]
     if hist:
-        first, last = hist[0], hist[-1]
-        said = [f"From generation {first['generation']} to {last['generation']} the league's "
-                f"value went from {_pct(first['value'])} to {_pct(last['value'])} and what its "
-                f"keeper mixture guarantees from {_pct(first['keeper_mix_worst_case_all'])} to "
-                f"{_pct(last['keeper_mix_worst_case_all'])}."]
-        for name in keepers:
-            best = max(r[f"{name}.worst_case_all"] for r in hist if f"{name}.worst_case_all" in r)
-            said.append(f"The most any latest snapshot of `{name}` guaranteed against every "
-                        f"kicker was {_pct(best)}.")
-        blocks.append(paragraph(" ".join(said)))
-
-    blocks.append(heading(2, "Payoff matrix"))
-    pay = s["payoff"]
-    n = pd.DataFrame(pay["n"], index=pay["keepers"], columns=pay["kickers"])
-    saves = pd.DataFrame(pay["saves"], index=pay["keepers"], columns=pay["kickers"])
-    rate = saves / n.where(n > 0)
-    for frame in (rate, n, saves):
-        frame.index.name, frame.columns.name = "keeper", "kicker"
-    csv = out / "league_payoff.csv"
-    long = pd.DataFrame({"trials": n.stack(), "non_goals": saves.stack(),
-                         "save_rate": rate.stack(future_stack=True)}).reset_index()
-    long.to_csv(csv, index=False)
-    entries = json.loads((run_dir / "state.json").read_text(encoding="utf-8"))["entries"]
-    shown = _shown_entries(s, entries)
-    probes = [e["name"] for e in entries if e["source"] == "probe_shots"]
-    keepers = [k for k in pay["keepers"] if k in shown]
-    league_kickers = [c for c in pay["kickers"] if c in shown and c not in probes]
-    blocks.append(paragraph(f"The whole matrix ({len(pay['keepers'])} keepers x "
-                     f"{len(pay['kickers'])} kickers, trials and non-goals of every pair) is "
-                     f"`{csv.name}`; here the entries that matter: the Nash supports, each "
-                     "learner's latest snapshot and the fixed entries."))
-    figures = [("league_payoff.png", league_kickers, "the league's kickers")]
-    if probes:
-        figures.append(("league_payoff_shots.png", probes,
-                        "every pure shot (held-out probes): each keeper's worst case is its "
-                        "lowest cell"))
-    from penaltyzoo.analysis.gametheory import Payoff
-
-    for filename, kickers, what in figures:
-        sub = Payoff(rate=rate.loc[keepers, kickers], n=n.loc[keepers, kickers],
-                     saves=saves.loc[keepers, kickers])
-        heat = payoff_heatmap(sub, out / filename, title=f"Keeper save rate against {what}")
-        blocks.append(image(heat.name, f"Keeper save rate against {what} (n = trials)"))
-        cells = sub.rate.map(lambda v: "" if pd.isna(v) else f"{100 * v:.0f}%") + sub.n.map(
-            lambda k: f" ({k})")
-        cells.insert(0, "keeper", cells.index)
-        blocks.append(table(cells.reset_index(drop=True)))
-
-    blocks.append(heading(2, "Ratings"))
-    ratings = pd.DataFrame(s["ratings"])
-    bt = pd.DataFrame(s["bradley_terry"]).rename(columns={"elo": "bradley_terry_elo"})
-    if not ratings.empty:
-        ratings = ratings.merge(bt, on=["player", "population"], how="left")
-        top = ratings.groupby("population", sort=False).head(8)
-        ratings = ratings[ratings.index.isin(top.index) | ~ratings["frozen"].astype(bool)]
-        for c in ("mu", "sigma", "ordinal", "bradley_terry_elo"):
-            ratings[c] = ratings[c].map(lambda v: "" if pd.isna(v) else f"{v:.1f}")
-    blocks.append(paragraph(
-        "OpenSkill (Plackett-Luce unless configured), updated trial by trial as matches were "
-        "applied; learners drift, frozen entries do not. Bradley-Terry: the batch fit of the "
-        "payoff matrix (Elo scale, mean 1500). The top 8 of each population by ordinal "
-        "(mu - 3 sigma) and the learners; every player is in summary.json."))
-    blocks.append(table(ratings.reset_index(drop=True)))
-    if "scenario_check" in s:
-        blocks += _scenario_blocks(s["scenario_check"])
-    if h.get("latest_keeper"):
-        from penaltyzoo.analysis.report_kit import present
-        from penaltyzoo.analysis.tables import side_table
-
-        rows = records[(records["keeper"] == h["latest_keeper"]) & (records["kind"] == "eval")]
-        blocks.append(heading(2, f"Sides of the latest keeper `{h['latest_keeper']}`"))
-        blocks.append(paragraph(h.get("latest_keeper_side_bias") or ""))
-        blocks.append(table(present(side_table(rows))))
-    md = out / "league.md"
-    md.write_text(render_markdown(blocks), encoding="utf-8")
-    return md
+        blocks.append(paragraph(_history_said(hist, keepers)))
+    return blocks
 
 
-def _shown_entries(s: Mapping[str, Any], entries: Sequence[Mapping[str, Any]]) -> set[str]:
+# --------------------------------------------------------------------------- the payoff matrix
+
+
+def _shown_entries(s: Summary, entries: Sequence[Mapping[str, Any]]) -> set[str]:
     """The entries a readable matrix keeps: Nash supports, learners' latest, fixed entries."""
     shown = {r["entry"] for r in (*s["keeper_mixture"], *s["kicker_mixture"])}
     shown |= {e["name"] for e in entries if e["version"] is None}
@@ -266,39 +230,143 @@ def _shown_entries(s: Mapping[str, Any], entries: Sequence[Mapping[str, Any]]) -
     return shown
 
 
-def _list_block(items: Sequence[str]):
-    from penaltyzoo.analysis.report_kit import Block
+def _payoff(pay: Mapping[str, Any]) -> Payoff:
+    """The saved matrix as frames (keepers x kickers): save rate, trials, non-goals."""
+    n = pd.DataFrame(pay["n"], index=pay["keepers"], columns=pay["kickers"])
+    saves = pd.DataFrame(pay["saves"], index=pay["keepers"], columns=pay["kickers"])
+    rate = saves / n.where(n > 0)
+    for frame in (rate, n, saves):
+        frame.index.name, frame.columns.name = "keeper", "kicker"
+    return Payoff(rate=rate, n=n, saves=saves)
 
-    return Block("list", items=tuple(line[2:] if line.startswith("- ") else line
-                                      for line in items))
+
+def _write_csv(payoff: Payoff, path: Path) -> Path:
+    long = pd.DataFrame({"trials": payoff.n.stack(), "non_goals": payoff.saves.stack(),
+                         "save_rate": payoff.rate.stack(future_stack=True)}).reset_index()
+    long.to_csv(path, index=False)
+    return path
 
 
-def _scenario_blocks(c: Mapping[str, Any]) -> list:
-    from penaltyzoo.analysis.report_kit import heading, paragraph, table
-
-    rate = pd.DataFrame(c["rate"], index=c["keepers"], columns=c["kickers"])
-    cells = rate.map(lambda v: f"{100 * v:.0f}%")
+def _heatmap(payoff: Payoff, keepers: list[str], kickers: list[str], what: str,
+             path: Path) -> list[Block]:
+    sub = Payoff(rate=payoff.rate.loc[keepers, kickers], n=payoff.n.loc[keepers, kickers],
+                 saves=payoff.saves.loc[keepers, kickers])
+    heat = payoff_heatmap(sub, path, title=f"Keeper save rate against {what}")
+    cells = sub.rate.map(lambda v: pct(v, 0)) + sub.n.map(lambda k: f" ({k})")
     cells.insert(0, "keeper", cells.index)
-    miss = {k: m for k, m in zip(c["kickers"], c["miss_rate"], strict=True)}
+    return [image(heat.name, f"Keeper save rate against {what} (n = trials)"),
+            table(cells.reset_index(drop=True))]
+
+
+def _payoff_section(s: Summary, entries: Sequence[Mapping[str, Any]], out: Path
+                    ) -> list[Block]:
+    pay = s["payoff"]
+    payoff = _payoff(pay)
+    csv = _write_csv(payoff, out / "league_payoff.csv")
+    shown = _shown_entries(s, entries)
+    probes = [e["name"] for e in entries if e["source"] == "probe_shots"]
+    keepers = [k for k in pay["keepers"] if k in shown]
+    league_kickers = [c for c in pay["kickers"] if c in shown and c not in probes]
+    blocks = [heading(2, "Payoff matrix"), paragraph(
+        f"The whole matrix ({len(pay['keepers'])} keepers x {len(pay['kickers'])} kickers, "
+        f"trials and non-goals of every pair) is `{csv.name}`; here the entries that matter: "
+        "the Nash supports, each learner's latest snapshot and the fixed entries.")]
+    blocks += _heatmap(payoff, keepers, league_kickers, "the league's kickers",
+                       out / "league_payoff.png")
+    if probes:
+        blocks += _heatmap(payoff, keepers, probes, "every pure shot (held-out probes): each "
+                           "keeper's worst case is its lowest cell",
+                           out / "league_payoff_shots.png")
+    return blocks
+
+
+# --------------------------------------------------------------------------- ratings, sides
+
+
+def _ratings(s: Summary) -> list[Block]:
+    ratings = pd.DataFrame(s["ratings"])
+    bt = pd.DataFrame(s["bradley_terry"]).rename(columns={"elo": "bradley_terry_elo"})
+    if not ratings.empty:
+        ratings = ratings.merge(bt, on=["player", "population"], how="left")
+        top = ratings.groupby("population", sort=False).head(8)
+        ratings = ratings[ratings.index.isin(top.index) | ~ratings["frozen"].astype(bool)]
+        for c in ("mu", "sigma", "ordinal", "bradley_terry_elo"):
+            ratings[c] = ratings[c].map(lambda v: number(v, ".1f"))
+    return [heading(2, "Ratings"), paragraph(
+        "OpenSkill (Plackett-Luce unless configured), updated trial by trial as matches were "
+        "applied; learners drift, frozen entries do not. Bradley-Terry: the batch fit of the "
+        "payoff matrix (Elo scale, mean 1500). The top 8 of each population by ordinal "
+        "(mu - 3 sigma) and the learners; every player is in summary.json."),
+        table(ratings.reset_index(drop=True))]
+
+
+def _mix_text(names: Sequence[str], weights: Sequence[float]) -> str:
+    return ", ".join(f"{k} {number(w, '.2f')}" for k, w in zip(names, weights, strict=True)
+                     if w > 1e-3)
+
+
+def _scenario_blocks(c: Mapping[str, Any]) -> list[Block]:
+    rate = pd.DataFrame(c["rate"], index=c["keepers"], columns=c["kickers"])
+    cells = rate.map(lambda v: pct(v, 0))
+    cells.insert(0, "keeper", cells.index)
+    miss = dict(zip(c["kickers"], c["miss_rate"], strict=True))
     mixed = ("neither side has a pure best strategy" if c["mixed"]
              else "a pure strategy is optimal for one side")
     k_name, k_worst = c["best_pure_keeper"]
     c_name, c_worst = c["best_pure_kicker"]
-    kick_mix = ", ".join(f"{k} {w:.2f}" for k, w in zip(c["kickers"], c["kicker_mix"],
-                                                          strict=True) if w > 1e-3)
-    keep_mix = ", ".join(f"{k} {w:.2f}" for k, w in zip(c["keepers"], c["keeper_mix"],
-                                                          strict=True) if w > 1e-3)
     return [
         heading(2, f"The `{c['scenario']}` scenario, measured with scripted players"),
         paragraph(f"The oracle keeper and oracles that guess a side during the run-up (guess[+y]: "
-           f"toward +y m) against every pure shot of the scenario (angle deg, power) and the "
-           f"thesis's spread kicker, {c['trials_per_pair']} trials a pair; keeper non-goal "
-           "rate."),
+                  f"toward +y m) against every pure shot of the scenario (angle deg, power) and "
+                  f"the thesis's spread kicker, {c['trials_per_pair']} trials a pair; keeper "
+                  "non-goal rate."),
         table(cells.reset_index(drop=True)),
         paragraph("Miss rate (wide or post) per kicker: " + ", ".join(
-            f"{k} {100 * m:.0f}%" for k, m in miss.items())),
-        paragraph(f"Nash value {100 * c['value']:.1f}%: keeper mixture {keep_mix}; kicker mixture "
-           f"{kick_mix}. The best pure keeper (`{k_name}`) guarantees only "
-           f"{100 * k_worst:.1f}%, the best pure kicker (`{c_name}`) concedes "
-           f"{100 * c_worst:.1f}%: **{mixed}**."),
+            f"{k} {pct(m, 0)}" for k, m in miss.items())),
+        paragraph(f"Nash value {pct(c['value'])}: keeper mixture "
+                  f"{_mix_text(c['keepers'], c['keeper_mix'])}; kicker mixture "
+                  f"{_mix_text(c['kickers'], c['kicker_mix'])}. The best pure keeper "
+                  f"(`{k_name}`) guarantees only {pct(k_worst)}, the best pure kicker "
+                  f"(`{c_name}`) concedes {pct(c_worst)}: **{mixed}**."),
     ]
+
+
+def _latest_keeper_sides(s: Summary, records: pd.DataFrame) -> list[Block]:
+    h = s["headline"]
+    rows = records[(records["keeper"] == h["latest_keeper"]) & (records["kind"] == "eval")]
+    return [heading(2, f"Sides of the latest keeper `{h['latest_keeper']}`"),
+            paragraph(h.get("latest_keeper_side_bias") or ""),
+            table(present(side_table(rows)))]
+
+
+# --------------------------------------------------------------------------- the report
+
+
+def _saved(run_dir: Path) -> tuple[dict[str, Any], list[dict[str, Any]], pd.DataFrame]:
+    """The finished league's summary, entries and records."""
+    summary_path = run_dir / "summary.json"
+    if not summary_path.is_file():
+        raise FileNotFoundError(f"{run_dir} has no summary.json: the league has not finished "
+                                "(run `penaltyzoo league` on its config to resume it)")
+    s = json.loads(summary_path.read_text(encoding="utf-8"))
+    entries = json.loads((run_dir / "state.json").read_text(encoding="utf-8"))["entries"]
+    return s, entries, read_records(run_dir)
+
+
+def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) -> Path:
+    """``league.md`` with its figures (``league_exploitability.png``, ``league_payoff.png``,
+    ``league_payoff_shots.png`` with probes) and the whole payoff matrix
+    (``league_payoff.csv``) from a finished league's folder; returns the Markdown's path."""
+    run_dir = Path(run_dir)
+    s, entries, records = _saved(run_dir)
+    out = Path(out_dir) if out_dir else run_dir
+    out.mkdir(parents=True, exist_ok=True)
+    blocks = _opening(s) + _headline(s) + _over_the_run(s, out)
+    blocks += _payoff_section(s, entries, out) + _ratings(s)
+    if "scenario_check" in s:
+        blocks += _scenario_blocks(s["scenario_check"])
+    if s["headline"].get("latest_keeper"):
+        blocks += _latest_keeper_sides(s, records)
+    md = out / "league.md"
+    md.write_text(render_markdown(blocks), encoding="utf-8")
+    return md
