@@ -5,14 +5,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from penaltyzoo.analysis.report import RunData, write_report
 from penaltyzoo.core.provenance import header_lines, provenance
 from penaltyzoo.play.records import has_records, read_records
 
 
-def load_run(run_dir: str | Path):
+def load_run(run_dir: str | Path) -> RunData:
     """A run folder (finished or still running) as report.RunData; refuses foreign folders."""
-    from penaltyzoo.analysis.report import RunData
-
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise FileNotFoundError(f"run folder {run_dir} does not exist")
@@ -31,8 +30,7 @@ def load_run(run_dir: str | Path):
 
 
 def report_runs(run_dirs: list[Path], out: Path | None, command: str) -> dict[str, Path]:
-    from penaltyzoo.analysis.report import write_report
-
+    """The report of ``run_dirs`` (in ``out``, by default the first run's ``report/``)."""
     runs = [load_run(d) for d in run_dirs]
     out = Path(out) if out else Path(run_dirs[0]) / "report"
     seeds = sorted({int(s) for r in runs if r.summary and (s := r.summary.get("seed")) is not None})

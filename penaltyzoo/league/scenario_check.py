@@ -11,6 +11,7 @@ from typing import Any
 import pandas as pd
 
 from penaltyzoo.analysis.gametheory import payoff_matrix, solve_zero_sum
+from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
@@ -67,7 +68,7 @@ def check_scenario(name: str = "contested", trials: int = 200, seed: int = 0,
             for result in results for match in result.matches for row in match.rows]
     df = pd.DataFrame(rows)
     payoff = payoff_matrix(df)
-    missed = df["outcome"].isin(["wide", "post"])
+    missed = df["outcome"].isin(sorted(MISSES))
     miss = missed.groupby(df["kicker"], sort=False).mean().reindex(payoff.rate.columns)
     keeper_mix, kicker_mix, value = solve_zero_sum(payoff.rate)
     worst_for_keeper = payoff.rate.min(axis=1)
