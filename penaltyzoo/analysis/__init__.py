@@ -1,2 +1,4 @@
-"""A leaf library over trial records, used by any layer: statistics, side-bias tables, game
-theory and the report kit.  It imports only :mod:`penaltyzoo.core`."""
+"""A leaf library over trial records, used by any layer: statistics (``stats``), the tables
+(``tables`` re-exports ``grouping``, ``rates``, ``side_test``, ``kickers`` and ``verdicts``),
+game theory (``gametheory``), the report kit (``report_kit``: blocks, rendering and the one
+set of formatters), figures and the run report.  It imports only :mod:`penaltyzoo.core`."""
