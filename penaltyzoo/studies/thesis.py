@@ -24,7 +24,7 @@ from typing import Any
 
 from penaltyzoo.studies.limits import binned_ceiling, oracle_limit
 from penaltyzoo.studies.sb3_peer import run_peers
-from penaltyzoo.studies.thesis_plan import Plan, study_plan
+from penaltyzoo.studies.thesis_plan import RULE_VARIANTS, Plan, study_plan
 from penaltyzoo.studies.thesis_report import write_reproduction
 from penaltyzoo.studies.thesis_results import Results
 from penaltyzoo.train.config import load_config
@@ -52,6 +52,13 @@ def _train(plan: Plan, seeds: list[int], runs: Path, workers: int | None, comman
     return aggs, by_config
 
 
+def _with_preset(env_kwargs: dict[str, Any], preset: dict[str, Any]) -> dict[str, Any]:
+    """The oracle's env (no reward scheme: it does not learn) with preset fields changed."""
+    env = {k: v for k, v in env_kwargs.items() if k != "keeper_reward"}
+    env["preset_overrides"] = {**env.get("preset_overrides", {}), **preset}
+    return env
+
+
 def reproduce(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
               workers: int | None = None, command: str = "", progress: bool = True,
               sb3: bool = True, ablations: bool = True) -> Path:
@@ -64,10 +71,13 @@ def reproduce(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
     oracle = oracle_limit({k: v for k, v in env_kwargs.items() if k != "keeper_reward"},
                           LIMIT_TRIALS, seeds[0])
     ceiling = binned_ceiling(env_kwargs, LIMIT_TRIALS, seeds[0])
+    oracle_rules = {label: oracle_limit(_with_preset(env_kwargs, preset), LIMIT_TRIALS, seeds[0])
+                    for _, label, preset in (RULE_VARIANTS if plan.rule_rows else [])}
     peers: list[dict[str, Any]] = []
     if sb3:
         peer = load_config(plan.configs["beyond-shaped"])
         peers = run_peers(seeds, peer.env, peer.phases[0].max_trials, workers)
     results = Results(runs=runs, seeds=seeds, aggs=aggs, by_config=by_config, oracle=oracle,
-                      ceiling=ceiling, peers=peers, plan=plan, command=command)
+                      ceiling=ceiling, peers=peers, plan=plan, command=command,
+                      oracle_rules=oracle_rules)
     return write_reproduction(out, results)

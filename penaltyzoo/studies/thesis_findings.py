@@ -42,7 +42,7 @@ def _accuracies(runs: list[dict[str, Any]]) -> list[float]:
     return [r["evaluation"]["save_rate"] for r in runs if r["evaluation"].get("trials")]
 
 
-def _compare(by_config: Summaries, a: str, b: str) -> tuple[float, float]:
+def compare_accuracy(by_config: Summaries, a: str, b: str) -> tuple[float, float]:
     """(mean accuracy of a - that of b, Welch's t-test p-value over the seeds)."""
     x, y = _accuracies(by_config[a]), _accuracies(by_config[b])
     if len(x) < 2 or len(y) < 2:
@@ -70,7 +70,7 @@ def _learning_rate(r: Results) -> str:
 def _initialisation(r: Results) -> list[str]:
     lines = []
     for base, label, name in r.plan.extra_rows:
-        d, p = _compare(r.by_config, name, base)
+        d, p = compare_accuracy(r.by_config, name, base)
         verdict = ("a significant part of the gap" if p < 0.05 and d > 0 else
                    "not a significant difference: initialisation does not explain the gap")
         lines.append(
@@ -83,7 +83,7 @@ def _initialisation(r: Results) -> list[str]:
 
 def _defects(r: Results) -> str:
     pub, faithful = r.aggs["thesis-shaped-published"], r.aggs["thesis-shaped"]
-    d, p = _compare(r.by_config, "thesis-shaped-published", "thesis-shaped")
+    d, p = compare_accuracy(r.by_config, "thesis-shaped-published", "thesis-shaped")
     far_below = (max(pub["accuracy_mean"], faithful["accuracy_mean"])
                  < r.oracle["noise_on"]["save_rate"] - 0.2)
     return (
@@ -128,11 +128,12 @@ def _schedule(r: Results) -> list[str]:
 
 
 _SIMULATOR = (
-    "- **The simulator.** Ours checks capture continuously along each cycle (HFO checks at "
-    "the end of a cycle), models no catch action and no stamina, and its ball noise is "
-    "rcssserver's; with these the physical limit is the oracle's save rate above, so an "
-    "accuracy below it is the learner's, not the physics'. We cannot run HFO here, so how "
-    "much of the thesis's 96.7% came from its simulator is not measured.")
+    "- **The simulator.** Ours follows rcssserver's ball, kick and dash and HFO's referee, "
+    "checked against measurements of the real server (`docs/physics.md`); it models no "
+    "stamina (15 cycles of dashing cost none in the server either) and no ball-body "
+    "collision. The physical limit is the oracle's save rate above, so an accuracy below it "
+    "is the learner's, not the physics'; the section on the simulator's rules measures what "
+    "the rules themselves move.")
 
 
 def findings(r: Results) -> list[str]:

@@ -47,6 +47,20 @@ EXTRA = [("thesis-shaped", "glorot", "Keras initialisation (Glorot weights, zero
           {}, {"init": "glorot"})]
 
 
+# What the simulator's rules change (issue 11): the faithful and beyond configs under the rules
+# the package had before it followed HFO, one step at a time: (suffix, label, preset overrides).
+# "swept": capture checked continuously along each cycle instead of HFO's end-of-cycle check;
+# "earlier": that and the earlier kick (the kicker touching the ball, not 0.1 m behind it, so a
+# power-40 kick leaves at 1.08 m/cycle instead of 1.19) with the earlier inelastic posts.
+RULE_VARIANTS: list[tuple[str, str, dict[str, Any]]] = [
+    ("swept", "capture checked along each cycle", {"capture_rule": "swept"}),
+    ("earlier", "the package's earlier rules (swept capture, kicker touching the ball, posts "
+     "at restitution 0.5)", {"capture_rule": "swept", "kicker_distance": 0.385,
+                             "post_restitution": 0.5}),
+]
+RULE_BASES = FAITHFUL + BEYOND
+
+
 def slug(label: str) -> str:
     """The config-name suffix of an ablation's label."""
     return re.sub(r"[^a-z0-9]+", "-", label.lower()).strip("-")[:40]
@@ -57,12 +71,16 @@ SCHEDULE_ABLATION = f"beyond-shaped--{slug(ABLATIONS[5][0])}"
 SIDE_ABLATED = f"{SIDE_ABLATION[0]}--{slug(SIDE_ABLATION[1])}"
 
 
-def derived_config(base: Path, out_dir: Path, suffix: str, env: dict, dqn: dict) -> Path:
-    """A config written from a committed one with some fields changed (an ablation)."""
+def derived_config(base: Path, out_dir: Path, suffix: str, env: dict, dqn: dict,
+                   preset: dict | None = None) -> Path:
+    """A config written from a committed one with some fields changed (an ablation): env keys,
+    DQN options, and preset fields merged into the env's ``preset_overrides``."""
     cfg = load_config(base)
     d = config_to_dict(cfg)
     d["name"] = f"{cfg.name}--{suffix}"
     d["env"] = {**d["env"], **env}
+    if preset:
+        d["env"]["preset_overrides"] = {**d["env"].get("preset_overrides", {}), **preset}
     d["keeper"]["args"] = {**d["keeper"].get("args", {}), **dqn}
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{d['name']}.toml"
@@ -79,11 +97,13 @@ class Plan:
     configs: dict[str, Path]
     ablation_rows: list[tuple[str, str, str]] = field(default_factory=list)
     extra_rows: list[tuple[str, str, str]] = field(default_factory=list)
+    rule_rows: list[tuple[str, str, str]] = field(default_factory=list)
 
 
 def study_plan(configs_dir: Path, derived_dir: Path, ablations: bool = True) -> Plan:
-    """The committed configs, then (``ablations``) every ablation of the beyond configs, the
-    side ablation and the extra tests, their derived configs written to ``derived_dir``."""
+    """The committed configs, then (``ablations``) every ablation of the beyond configs and
+    the faithful and beyond configs under the earlier rules, then the side ablation and the
+    extra tests, their derived configs written to ``derived_dir``."""
     plan = Plan({n: configs_dir / f"{n}.toml" for n in FAITHFUL + PUBLISHED + BEYOND})
     if ablations:
         for base in ABLATED:
@@ -91,6 +111,11 @@ def study_plan(configs_dir: Path, derived_dir: Path, ablations: bool = True) -> 
                 path = derived_config(plan.configs[base], derived_dir, slug(label), env, dqn)
                 plan.configs[path.stem] = path
                 plan.ablation_rows.append((base, label, path.stem))
+        for base in RULE_BASES:
+            for suffix, label, preset in RULE_VARIANTS:
+                path = derived_config(plan.configs[base], derived_dir, suffix, {}, {}, preset)
+                plan.configs[path.stem] = path
+                plan.rule_rows.append((base, label, path.stem))
     base, label, env, dqn = SIDE_ABLATION
     side = derived_config(plan.configs[base], derived_dir, slug(label), env, dqn).stem
     plan.configs[side] = derived_dir / f"{side}.toml"

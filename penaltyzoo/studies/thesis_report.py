@@ -30,6 +30,7 @@ from penaltyzoo.studies.thesis_results import (
     md_table,
     trials_text,
 )
+from penaltyzoo.studies.thesis_rules import rules_section
 
 
 def pooled_side_test(runs: Path, name: str, seeds: Sequence[int]) -> dict[str, Any]:
@@ -218,6 +219,7 @@ def write_reproduction(out: Path, r: Results) -> Path:
     if r.peers:
         md += _peers(r.peers, a["beyond-shaped"])
     md += findings(r)
+    md += rules_section(r)
     md += write_figures(fig_dir, r.runs, r.seeds, a, THESIS)
     path = out / "thesis-reproduction.md"
     path.write_text("\n".join(md) + "\n", encoding="utf-8")

@@ -9,7 +9,7 @@ report shows it, with the report kit's formatters.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +32,8 @@ class Results:
     peers: list[dict[str, Any]]                 # sb3_peer.run_peers (empty without SB3)
     plan: Plan
     command: str = ""
+    # rule variant label -> limits.oracle_limit under those rules (empty without ablations)
+    oracle_rules: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
 def trials_text(agg: dict[str, Any], i: int | None = None) -> str:
