@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.core import toml
 from penaltyzoo.core.seeds import derive_seed
 
 DESCRIPTION = """Penalty shoot-outs between learning goalkeepers and kickers.
@@ -28,11 +29,9 @@ def _literal(text: str) -> Any:
         return json.loads(text)
     except json.JSONDecodeError:
         pass
-    import tomllib
-
     try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+        return toml.loads(f"v = {text}")["v"]
+    except toml.TOMLDecodeError:
         return text
 
 

@@ -35,7 +35,7 @@ def provenance(command: str = "", seed: int | list[int] | None = None) -> dict[s
         "dirty": dirty,
         "penaltyzoo": __version__,
         "python": platform.python_version(),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
     }
 
 

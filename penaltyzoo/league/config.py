@@ -12,19 +12,17 @@ over ``eval_trials`` trials for the payoff matrix.  Errors name the key and the 
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from penaltyzoo.train.config import AgentSpec, _format_errors, check_env_keys
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from penaltyzoo.core.toml import read_toml
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.scenarios import SCENARIOS, scenario_env
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.train.config import AgentSpec, check_env_keys, format_validation_errors
 
 RATING_MODELS = ("PlackettLuce", "BradleyTerryFull", "BradleyTerryPart",
                  "ThurstoneMostellerFull", "ThurstoneMostellerPart")
@@ -167,8 +165,6 @@ class LeagueConfig(_Strict):
     @field_validator("scenario")
     @classmethod
     def _scenario(cls, value: str | None) -> str | None:
-        from penaltyzoo.envs.scenarios import SCENARIOS
-
         if value is not None and value not in SCENARIOS:
             raise ValueError(f"unknown scenario {value!r}; valid: {', '.join(SCENARIOS)}")
         return value
@@ -198,8 +194,6 @@ class LeagueConfig(_Strict):
 
     def resolved_env(self) -> dict[str, Any]:
         """The env keyword arguments: the scenario's, then ``env`` on top."""
-        from penaltyzoo.envs.scenarios import scenario_env
-
         return scenario_env(self.scenario, self.env) if self.scenario else dict(self.env)
 
     def members(self, population: str) -> tuple[Member, ...]:
@@ -212,10 +206,8 @@ def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
     try:
         cfg = LeagueConfig.model_validate(dict(data))
     except ValidationError as err:
-        raise ValueError(f"invalid league config {source}:\n{_format_errors(err)}") from None
-    from penaltyzoo.envs.aec import raw_env
-    from penaltyzoo.play.agent import build_agent
-
+        raise ValueError(f"invalid league config {source}:\n"
+                         f"{format_validation_errors(err)}") from None
     try:
         env = raw_env(**cfg.resolved_env())
     except (ValueError, TypeError) as err:
@@ -239,13 +231,7 @@ def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
 def load_league_config(path: str | Path, overrides: Mapping[str, Any] | None = None
                        ) -> LeagueConfig:
     """Read and validate a league TOML; ``overrides`` replace top-level keys (e.g. seed)."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"league config file {path} does not exist")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise ValueError(f"league config {path} is not valid TOML: {err}") from None
+    data = read_toml(path, "league config")
     for key, value in (overrides or {}).items():
         if isinstance(value, Mapping) and isinstance(data.get(key), Mapping):
             data[key] = {**data[key], **value}

@@ -10,7 +10,6 @@ that names the key.  See ``configs/thesis-shaped.toml`` for a commented example.
 from __future__ import annotations
 
 import inspect
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
@@ -18,17 +17,18 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from penaltyzoo.core.outcomes import OUTCOMES
+from penaltyzoo.core.toml import dump_toml, read_toml
+from penaltyzoo.envs.aec import raw_env
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+__all__ = [
+    "AgentSpec", "Carry", "Config", "Evaluation", "Phase", "Promotion", "RunSettings",
+    "check_env_keys", "config_to_dict", "dump_toml", "format_validation_errors", "load_config",
+    "parse_config",
+]
 
 
 def check_env_keys(value: dict[str, Any]) -> dict[str, Any]:
     """A config's ``env`` table: keyword arguments of raw_env, render_mode excepted."""
-    from penaltyzoo.envs.aec import raw_env
-
     valid = [p for p in inspect.signature(raw_env.__init__).parameters if p != "self"]
     unknown = sorted(set(value) - set(valid))
     if unknown:
@@ -138,7 +138,8 @@ class Config(_Strict):
         return self.evaluation.kicker or self.phases[-1].kicker
 
 
-def _format_errors(err: ValidationError) -> str:
+def format_validation_errors(err: ValidationError) -> str:
+    """A pydantic error as one line per bad key: ``  phases.0.max_trials: <message>``."""
     lines = []
     for e in err.errors():
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
@@ -154,9 +155,7 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> Config:
     try:
         cfg = Config.model_validate(dict(data))
     except ValidationError as err:
-        raise ValueError(f"invalid config {source}:\n{_format_errors(err)}") from None
-    from penaltyzoo.envs.aec import raw_env
-
+        raise ValueError(f"invalid config {source}:\n{format_validation_errors(err)}") from None
     try:
         raw_env(**cfg.env).close()
     except (ValueError, TypeError) as err:
@@ -166,63 +165,9 @@ def parse_config(data: Mapping[str, Any], source: str = "<config>") -> Config:
 
 def load_config(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Config:
     """Read and validate a TOML config; ``overrides`` replace top-level keys (e.g. seed)."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"config file {path} does not exist")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as err:
-        raise ValueError(f"config {path} is not valid TOML: {err}") from None
+    data = read_toml(path, "config")
     data.update(overrides or {})
     return parse_config(data, str(path))
-
-
-def dump_toml(data: Mapping[str, Any]) -> str:
-    """A small TOML writer for resolved configs (tables, arrays, strings, numbers, booleans)."""
-    out: list[str] = []
-    _emit_table(out, [], dict(data))
-    return "\n".join(out).strip() + "\n"
-
-
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v) if v == v else "nan"
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    if isinstance(v, Mapping):
-        return "{" + ", ".join(f"{_key(k)} = {_value(x)}" for k, x in v.items()) + "}"
-    if v is None:
-        raise ValueError("TOML has no null: leave the key out instead")
-    raise ValueError(f"cannot write {type(v).__name__} to TOML")
-
-
-def _key(k: str) -> str:
-    return k if k.replace("_", "").replace("-", "").isalnum() else _value(k)
-
-
-def _emit_table(out: list[str], path: list[str], table: dict[str, Any]) -> None:
-    scalars = {k: v for k, v in table.items() if v is not None and not isinstance(v, Mapping)
-               and not (isinstance(v, (list, tuple)) and v and all(isinstance(x, Mapping)
-                                                                  for x in v))}
-    if path:
-        out.append("")
-        out.append(f"[{'.'.join(_key(p) for p in path)}]")
-    for k, v in scalars.items():
-        out.append(f"{_key(k)} = {_value(v)}")
-    for k, v in table.items():
-        if isinstance(v, Mapping):
-            _emit_table(out, path + [k], {kk: vv for kk, vv in v.items() if vv is not None})
-        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, Mapping) for x in v):
-            for item in v:
-                out.append("")
-                out.append(f"[[{'.'.join(_key(p) for p in path + [k])}]]")
-                sub = {kk: vv for kk, vv in item.items() if vv is not None}
-                for kk, vv in sub.items():
-                    out.append(f"{_key(kk)} = {_value(vv)}")
 
 
 def config_to_dict(cfg: Config) -> dict[str, Any]:
