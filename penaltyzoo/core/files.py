@@ -36,9 +36,16 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
         fh.write(data)
         fh.flush()
         os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    _fsync_dir(path.parent)
-    return path
+    return durable_replace(tmp, path)
+
+
+def durable_replace(source: str | Path, target: str | Path) -> Path:
+    """Rename the complete file ``source`` over ``target`` (atomic) and flush the folder, so
+    that the rename has reached the disk when this returns."""
+    target = Path(target)
+    os.replace(source, target)
+    _fsync_dir(target.parent)
+    return target
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:

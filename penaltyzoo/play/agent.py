@@ -24,7 +24,6 @@ from __future__ import annotations
 import importlib
 import inspect
 import json
-import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
@@ -34,6 +33,7 @@ from typing import Any, Protocol, runtime_checkable
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.core.files import atomic_write_text  # public here too: agents save with it
 from penaltyzoo.envs.actions import Action, mirror_permutation
 from penaltyzoo.envs.observations import SignedPermutation
 
@@ -167,13 +167,6 @@ def read_json_checkpoint(path: str | Path, format_tag: str, what: str) -> dict[s
         tag = payload.get("format") if isinstance(payload, dict) else None
         raise corrupt_checkpoint(path, what, f"format tag {tag!r}, expected {format_tag!r}")
     return payload
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write then rename, so an interrupted save never leaves half a file."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
 
 
 # --------------------------------------------------------------------------- the registry

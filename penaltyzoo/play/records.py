@@ -48,14 +48,20 @@ ALL_FIELDS: dict[str, str] = {**RUN_FIELDS, **TRIAL_FIELDS}
 # rolled into a new part.  A row is identified by its ``trial`` index; readers drop repeats, so
 # a crash between writing a part and emptying the journal duplicates nothing.
 
+import io  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
-import os  # noqa: E402
 from collections.abc import Iterable, Mapping  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import pandas as pd  # noqa: E402
+
+from penaltyzoo.core.files import (  # noqa: E402
+    atomic_write_bytes,
+    atomic_write_text,
+    durable_replace,
+)
 
 try:  # noqa: SIM105
     import pyarrow  # noqa: F401
@@ -139,12 +145,12 @@ class RecordWriter:
 
 
 def _write_part(df: pd.DataFrame, path: Path) -> None:
-    tmp = path.with_name(path.name + ".tmp")
     if PART_SUFFIX == ".parquet":
-        df.to_parquet(tmp, index=False)
+        buffer = io.BytesIO()
+        df.to_parquet(buffer, index=False)
+        atomic_write_bytes(path, buffer.getvalue())
     else:
-        df.to_csv(tmp, index=False)
-    os.replace(tmp, path)
+        atomic_write_text(path, df.to_csv(index=False))
 
 
 def _read_part(path: Path) -> pd.DataFrame:
@@ -205,5 +211,5 @@ def truncate_records(run_dir: str | Path, n_trials: int) -> int:
     for p in old:
         if p.exists():
             p.unlink()
-    os.replace(staging, consolidated)
+    durable_replace(staging, consolidated)
     return len(keep)
