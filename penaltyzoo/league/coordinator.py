@@ -37,8 +37,6 @@ during the trial, or empty) say which match a trial belongs to.
 
 from __future__ import annotations
 
-import json
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
@@ -47,6 +45,8 @@ from typing import Any
 
 import numpy as np
 
+from penaltyzoo.core.files import atomic_write_bytes
+from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.backends import Backend, make_backend
 from penaltyzoo.league.config import LeagueConfig, Member, load_league_config
@@ -63,15 +63,8 @@ from penaltyzoo.league.tasks import (
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.play.match import full_record
 from penaltyzoo.play.records import RecordWriter, truncate_records
-from penaltyzoo.train.config import config_to_dict, dump_toml
-from penaltyzoo.train.run import (
-    RunExists,
-    _atomic_json,
-    _normalise,
-    _StopFlag,
-    derive_seed,
-    read_state,
-)
+from penaltyzoo.train.config import config_to_dict
+from penaltyzoo.train.run_folder import RunFolder, StopFlag, comparable
 
 STATE_VERSION = 1
 FINAL_PHASE = "final"
@@ -113,6 +106,12 @@ class Learner:
         return f"{self.name}@v{self.version}"
 
 
+def _saved_config(path: Path) -> dict[str, Any]:
+    # through today's schema, as a training run's resume does: fields added since the league
+    # began take their defaults on both sides of the comparison
+    return config_to_dict(load_league_config(path))
+
+
 def default_league_dir(cfg: LeagueConfig, seed: int, root: str | Path = "runs") -> Path:
     return Path(root) / f"{cfg.name}-seed{seed}"
 
@@ -127,8 +126,7 @@ class League:
         self.cfg = cfg
         self.seed = cfg.seed if seed is None else int(seed)
         self.dir = Path(run_dir)
-        self.ckpt_dir = self.dir / "checkpoints"
-        self.state_path = self.dir / "state.json"
+        self.folder = RunFolder(self.dir, "league", "league", STATE_VERSION, kind="league")
         self.progress = progress
         self.command = command
         self.backend = backend
@@ -147,34 +145,10 @@ class League:
     @staticmethod
     def _identity(d: dict[str, Any]) -> Any:
         # how the league runs (backend, workers, printing) does not change what it computes
-        return _normalise({k: v for k, v in d.items() if k != "run"})
-
-    def _prepare_dir(self) -> dict[str, Any] | None:
-        cfg_path = self.dir / "config.toml"
-        if self.state_path.exists():
-            try:
-                # through today's schema, as a training run's resume does: fields added since
-                # the league began take their defaults on both sides of the comparison
-                saved = config_to_dict(load_league_config(cfg_path))
-            except (OSError, ValueError) as err:
-                raise RunExists(f"{self.dir} holds a league whose config.toml cannot be read "
-                                f"({err}); choose another --out") from None
-            if self._identity(saved) != self._identity(self._resolved()):
-                raise RunExists(
-                    f"{self.dir} holds a league of a different config or seed; resume it with "
-                    f"`penaltyzoo league {cfg_path} --out {self.dir}` or choose another --out")
-            return read_state(self.state_path, STATE_VERSION, kind="league")
-        if self.dir.exists() and any(self.dir.iterdir()):
-            raise RunExists(f"{self.dir} exists and is not a league folder; choose another --out")
-        self.ckpt_dir.mkdir(parents=True, exist_ok=True)
-        cfg_path.write_text(dump_toml(self._resolved()), encoding="utf-8")
-        return None
+        return comparable({k: v for k, v in d.items() if k != "run"})
 
     def _write_checkpoint(self, name: str, data: bytes) -> str:
-        path = self.ckpt_dir / name
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
+        atomic_write_bytes(self.folder.checkpoint(name), data)
         self._bytes_cache[name] = data
         return name
 
@@ -182,7 +156,7 @@ class League:
         if name is None:
             return None
         if name not in self._bytes_cache:
-            self._bytes_cache[name] = (self.ckpt_dir / name).read_bytes()
+            self._bytes_cache[name] = self.folder.checkpoint(name).read_bytes()
         return self._bytes_cache[name]
 
     def _initial_state(self) -> dict[str, Any]:
@@ -263,13 +237,11 @@ class League:
         s["ratings"] = self.ratings.state_dict()
         s["win_rates"] = {k: w.state_dict() for k, w in self.win_rates.items()}
         s["wall_seconds"] = s.get("wall_seconds", 0.0) + self._lap()
-        _atomic_json(self.state_path, s)
+        self.folder.write_state(s)
         keep = {e.checkpoint for e in self.entries} | {x.checkpoint for x in self.learners} | {
             x.initial for x in self.learners}
-        for path in self.ckpt_dir.glob("*.ckpt"):
-            if path.name not in keep:
-                path.unlink(missing_ok=True)
-                self._bytes_cache.pop(path.name, None)
+        for name in self.folder.prune_checkpoints(keep):
+            self._bytes_cache.pop(name, None)
 
     def _lap(self) -> float:
         now = time.perf_counter()
@@ -281,14 +253,13 @@ class League:
         """Play the league to its end (or to an interruption); returns the summary."""
         from penaltyzoo.league.metrics import summarise
 
-        state = self._prepare_dir()
-        summary_path = self.dir / "summary.json"
-        if state is not None and state["stage"] == "done" and summary_path.is_file():
-            return json.loads(summary_path.read_text(encoding="utf-8"))
+        state = self.folder.open(self._resolved(), _saved_config, self._identity)
+        if state is not None and state["stage"] == "done" and self.folder.has_summary():
+            return self.folder.read_summary()
         self._t0 = time.perf_counter()
         if state is None:
             state = self._initial_state()
-            _atomic_json(self.state_path, state)
+            self.folder.write_state(state)
         elif state["stage"] != "done":
             state["interruptions"] = state.get("interruptions", 0) + 1
             truncate_records(self.dir, state["trial"])
@@ -300,10 +271,9 @@ class League:
         bar = self._bar()
         played = 0
         try:
-            with _StopFlag() as stop:
+            with StopFlag(self.stop_after) as stop:
                 while self.state["stage"] != "done":
-                    if stop.requested or (self.stop_after is not None
-                                          and played >= self.stop_after):
+                    if stop.due(played):
                         return self._interrupted()
                     if self.state["stage"] == "train":
                         self._generation(backend)
@@ -316,7 +286,7 @@ class League:
             # done; the summary last, so a league stopped while writing it just writes it again
             summary = summarise(self.dir, self.cfg, self.state, self.seed, self.command,
                                 backend)
-            _atomic_json(summary_path, summary)
+            self.folder.write_summary(summary)
             return summary
         finally:
             self.writer.close()
@@ -328,7 +298,7 @@ class League:
     def _interrupted(self) -> dict[str, Any]:
         return {"status": "interrupted", "run_dir": str(self.dir),
                 "generation": self.state["generation"],
-                "resume": f"penaltyzoo league {self.dir / 'config.toml'} --out {self.dir}"}
+                "resume": self.folder.resume_command}
 
     # ------------------------------------------------------------------ one generation
     def _payload(self, who: Entry | Learner, learning: bool = False) -> AgentPayload:

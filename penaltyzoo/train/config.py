@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.toml import dump_toml, read_toml
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.train.hooks import NO_HOOK, PHASE_HOOKS, hook_names, phase_hook
 
 __all__ = [
     "AgentSpec", "Carry", "Config", "Evaluation", "Phase", "Promotion", "RunSettings",
@@ -83,8 +84,9 @@ class Carry(_Strict):
 class Phase(_Strict):
     """One stage of training against one kicker.
 
-    ``remedy = "weak_side"`` is the thesis's remedy (section 4.2.1): before the phase the keeper
-    plays ``probe_trials`` greedy trials against the previous phase's kicker, its weak side is
+    ``remedy`` names a phase hook (:mod:`penaltyzoo.train.hooks`) run before the phase.
+    ``"weak_side"`` is the thesis's remedy (section 4.2.1): before the phase the keeper plays
+    ``probe_trials`` greedy trials against the previous phase's kicker, its weak side is
     measured (side_bias; the lower save rate where the test is not significant), and the
     phase's kicker is built with ``side`` set to it (e.g. the ``corner`` kicker).
     """
@@ -94,8 +96,15 @@ class Phase(_Strict):
     promotion: Promotion = Promotion()
     max_trials: int = Field(10_000, ge=1)
     carry: Carry = Carry()
-    remedy: Literal["none", "weak_side"] = "none"
+    remedy: str = NO_HOOK
     probe_trials: int = Field(200, ge=10)
+
+    @field_validator("remedy")
+    @classmethod
+    def _known_hook(cls, value: str) -> str:
+        if value != NO_HOOK and value not in PHASE_HOOKS:
+            raise ValueError(f"unknown remedy {value!r}; valid: {', '.join(hook_names())}")
+        return value
 
 
 class Evaluation(_Strict):
@@ -130,7 +139,8 @@ class Config(_Strict):
         names = [p.name for p in self.phases]
         if len(set(names)) != len(names):
             raise ValueError(f"phase names must be unique, got {names}")
-        if self.phases[0].remedy != "none":
+        hook = phase_hook(self.phases[0].remedy)
+        if hook is not None and hook.needs_previous_phase:
             raise ValueError("phases.0.remedy: the first phase has no earlier phase to probe")
         return self
 
