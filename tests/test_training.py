@@ -287,3 +287,27 @@ def test_short_dqn_run_saves_significantly_more_than_random(tmp_path):
     _, p = fisher_exact([[dqn_saves, 300 - dqn_saves], [random_saves, 300 - random_saves]],
                         alternative="greater")
     assert p < 1e-3, (dqn_saves, random_saves)
+
+
+# --------------------------------------------------------------------------- experiments
+
+
+def test_a_pool_of_runs_gives_what_serial_runs_give(tmp_path):
+    """run_jobs in spawned worker processes: the same records and summaries as in-process."""
+    from penaltyzoo.train.config import dump_toml
+    from penaltyzoo.train.experiment import run_jobs
+
+    path = tmp_path / "small.toml"
+    path.write_text(dump_toml({**SMALL, "evaluation": {"trials": 10}}))
+    summaries = {}
+    for workers in (1, 2):
+        jobs = [(str(path), seed, str(tmp_path / f"w{workers}" / f"seed{seed}"))
+                for seed in (1, 2)]
+        summaries[workers] = run_jobs(jobs, workers, max_trials=15, progress=False)
+    for seed in (1, 2):
+        a = read_records(tmp_path / "w1" / f"seed{seed}").drop(columns=["run"])
+        b = read_records(tmp_path / "w2" / f"seed{seed}").drop(columns=["run"])
+        assert a.equals(b) and len(a) == 40
+    strip = ("run_dir", "wall_seconds", "provenance")
+    assert [{k: v for k, v in s.items() if k not in strip} for s in summaries[1]] == [
+        {k: v for k, v in s.items() if k not in strip} for s in summaries[2]]

@@ -18,14 +18,14 @@ error is in the task, not in the worker, and it is raised here.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
-import signal
 import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol, TypeVar
+
+from penaltyzoo.core.pool import coordinated_worker, process_pool, single_threaded
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -44,18 +44,6 @@ class Backend(Protocol):
 
 def _label(task: Any) -> str:
     return str(getattr(task, "task_id", task))
-
-
-def _worker_init() -> None:
-    # One process per core: torch's own threads would only fight over them.  Ctrl-C is for the
-    # coordinator, which stops at the next generation; a worker must finish its task.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:  # pragma: no cover - torch is a dependency
-        pass
 
 
 class SerialBackend:
@@ -80,7 +68,9 @@ class SerialBackend:
 
 
 class LocalBackend:
-    """A pool of worker processes (spawned: no forked torch or pymunk state), kept for the run."""
+    """A pool of worker processes (spawned: no forked torch or pymunk state), kept for the run.
+    Ctrl-C is for the coordinator, which stops at the next generation; a worker finishes its
+    task (:func:`penaltyzoo.core.pool.coordinated_worker`)."""
 
     name = "local"
 
@@ -94,9 +84,7 @@ class LocalBackend:
 
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(
-                self.workers, mp_context=multiprocessing.get_context("spawn"),
-                initializer=_worker_init)
+            self._pool = process_pool(self.workers, coordinated_worker)
         return self._pool
 
     def map(self, fn: Callable[[T], R], tasks: Sequence[T]) -> list[R]:
@@ -205,12 +193,7 @@ _initialised = False
 def _worker_once() -> None:
     global _initialised
     if not _initialised:
-        try:
-            import torch
-
-            torch.set_num_threads(1)
-        except ImportError:  # pragma: no cover
-            pass
+        single_threaded()
         _initialised = True
 
 

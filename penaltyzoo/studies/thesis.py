@@ -23,10 +23,11 @@ import numpy as np
 import pandas as pd
 
 from penaltyzoo.analysis.stats import mean_ci, median_iqr, wilson_interval
+from penaltyzoo.core.pool import single_threaded
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
 from penaltyzoo.play.records import read_records
 from penaltyzoo.train.config import config_to_dict, dump_toml, load_config
-from penaltyzoo.train.experiment import _worker_init, aggregate, run_jobs
+from penaltyzoo.train.experiment import aggregate, run_jobs
 
 # The thesis's own numbers (sections 4.1, 4.2): what we compare against, never an output.
 THESIS = {
@@ -212,7 +213,7 @@ def reproduce(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
         peer_env = load_config(plan["beyond-shaped"]).env
         budget = load_config(plan["beyond-shaped"]).phases[0].max_trials
         args = [(v, s, dict(peer_env), budget) for v in SB3_VARIANTS for s in seeds]
-        with ProcessPoolExecutor(workers, initializer=_worker_init) as pool:
+        with ProcessPoolExecutor(workers, initializer=single_threaded) as pool:
             peers = list(pool.map(_sb3_job, args))
     return write_reproduction(out, runs, seeds, aggs, by_config, oracle, ceiling, peers,
                               ablation_rows, extra_rows, command)

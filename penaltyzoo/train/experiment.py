@@ -12,25 +12,19 @@ import json
 import math
 import os
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from pathlib import Path
 from typing import Any
 
 from penaltyzoo.analysis.stats import mean_ci, median_iqr
+from penaltyzoo.core.files import atomic_write_text
+from penaltyzoo.core.pool import process_pool, single_threaded
 from penaltyzoo.train.config import Config, load_config
-
-
-def _worker_init() -> None:
-    # one process per core: torch's own threads would only fight over them
-    import torch
-
-    torch.set_num_threads(1)
+from penaltyzoo.train.run import TrainingRun
 
 
 def _run_one(config_path: str, seed: int, run_dir: str, max_trials: int | None,
              command: str) -> dict[str, Any]:
-    from penaltyzoo.train.run import TrainingRun
-
     cfg = load_config(config_path, {"seed": seed})
     return TrainingRun(cfg, run_dir, progress=False, max_trials=max_trials,
                        command=command).run()
@@ -39,7 +33,9 @@ def _run_one(config_path: str, seed: int, run_dir: str, max_trials: int | None,
 def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
              max_trials: int | None = None, command: str = "", progress: bool = True,
              desc: str = "runs") -> list[dict[str, Any]]:
-    """Train each ``(config_path, seed, run_dir)``, in parallel processes; summaries in order.
+    """Train each ``(config_path, seed, run_dir)``, in parallel processes (spawned, one torch
+    thread each: :mod:`penaltyzoo.core.pool`); summaries in order.  A run's result depends only
+    on its config and seed, so the pool gives what one process would.
 
     A finished run is read back, an interrupted one resumes: calling again continues the work.
     """
@@ -52,13 +48,13 @@ def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
         bar = tqdm(total=len(jobs), desc=desc, unit="run")
     try:
         if workers == 1:
-            _worker_init()
+            single_threaded()
             for i, (path, seed, run_dir) in enumerate(jobs):
                 results[i] = _run_one(path, seed, run_dir, max_trials, command)
                 if bar is not None:
                     bar.update(1)
         else:
-            with ProcessPoolExecutor(workers, initializer=_worker_init) as pool:
+            with process_pool(workers, single_threaded) as pool:
                 futures = {pool.submit(_run_one, path, seed, run_dir, max_trials, command): i
                            for i, (path, seed, run_dir) in enumerate(jobs)}
                 for fut in as_completed(futures):
@@ -83,7 +79,7 @@ def run_experiment(config_path: str | Path, seeds: Sequence[int], out_root: str 
     agg = aggregate(cfg, summaries)
     agg["seeds"] = list(seeds)
     agg["command"] = command
-    (out / "aggregate.json").write_text(json.dumps(agg, indent=2, default=str), encoding="utf-8")
+    atomic_write_text(out / "aggregate.json", json.dumps(agg, indent=2, default=str))
     return agg
 
 
