@@ -17,11 +17,15 @@ import pytest
 from penaltyzoo.league.backends import LocalBackend, SerialBackend, make_backend
 from penaltyzoo.league.config import load_league_config, parse_league_config
 from penaltyzoo.league.coordinator import League
+from penaltyzoo.league.entries import Learner
 from penaltyzoo.league.matchmaking import WinRates, choose_opponents, pfsp_weights
 from penaltyzoo.league.metrics import league_game, league_payoff
 from penaltyzoo.league.ratings import Ratings
 from penaltyzoo.league.report import write_league_report
+from penaltyzoo.league.results import take_snapshots
+from penaltyzoo.league.state import CheckpointStore, LeagueState
 from penaltyzoo.play.records import JOURNAL, read_records, records_dir
+from penaltyzoo.train.run_folder import RunFolder
 
 TINY_DQN = {"hidden": [8], "lr": 0.001, "warmup_steps": 50, "buffer_size": 500,
             "train_every": 4, "batch_size": 16, "loss": "huber",
@@ -324,17 +328,17 @@ def test_a_held_out_learner_is_measured_but_never_drawn(tmp_path):
 
 def test_snapshot_when_a_learner_beats_its_opponents():
     cfg = parse_league_config(tiny_league(snapshots={"every": 0, "win_rate": 0.01}))
-    league = League(cfg, Path("/nonexistent"), progress=False)
-    league._load_state({"entries": [], "learners": [], "ratings": Ratings().state_dict(),
-                        "win_rates": {}, "payoff": {}, "pending": []})
-    from penaltyzoo.league.coordinator import Learner
-
-    league.learners = [Learner("dqn", "keeper", 3, "dqn@v3.ckpt", "dqn@v0.ckpt", 0),
-                       Learner("bandit", "kicker", 3, "bandit@v3.ckpt", "bandit@v0.ckpt", 0)]
-    league.ratings.add("dqn", "keeper", False)
-    league.ratings.add("bandit", "kicker", False)
-    league._snapshots(1, {"dqn": [1, 10], "bandit": [0, 10]})
-    assert [e.name for e in league.entries] == ["dqn@v3"]     # bandit won nothing: no snapshot
+    state = LeagueState.from_dict({"entries": [], "learners": [],
+                                   "ratings": Ratings().state_dict(), "win_rates": {},
+                                   "payoff": {}, "pending": []}, cfg)
+    state.learners = [Learner("dqn", "keeper", 3, "dqn@v3.ckpt", "dqn@v0.ckpt", 0),
+                      Learner("bandit", "kicker", 3, "bandit@v3.ckpt", "bandit@v0.ckpt", 0)]
+    state.ratings.add("dqn", "keeper", False)
+    state.ratings.add("bandit", "kicker", False)
+    store = CheckpointStore(RunFolder(Path("/nonexistent")))
+    take_snapshots(state, cfg, 1, {"dqn": [1, 10], "bandit": [0, 10]}, store)
+    assert [e.name for e in state.entries] == ["dqn@v3"]     # bandit won nothing: no snapshot
+    assert state.data["pending"] == []                         # no kicker entry to pair with
 
 
 def test_ratings_learners_drift_frozen_entries_converge():

@@ -199,6 +199,21 @@ class LeagueConfig(_Strict):
     def members(self, population: str) -> tuple[Member, ...]:
         return self.keepers if population == "keeper" else self.kickers
 
+    def member(self, name: str) -> Member:
+        for m in (*self.keepers, *self.kickers):
+            if m.name == name:
+                return m
+        raise KeyError(f"no member {name!r}; members: "
+                       f"{', '.join(m.name for m in (*self.keepers, *self.kickers))}")
+
+    def matchmaking_of(self, name: str) -> Matchmaking:
+        """Member ``name``'s own matchmaking, else the league's."""
+        return self.member(name).matchmaking or self.matchmaking
+
+    def snapshots_of(self, name: str) -> Snapshots:
+        """Member ``name``'s own snapshot schedule, else the league's."""
+        return self.member(name).snapshots or self.snapshots
+
 
 def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
                         ) -> LeagueConfig:

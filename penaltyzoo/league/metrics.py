@@ -16,13 +16,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.gametheory import best_response_gain, bradley_terry, solve_zero_sum
+from penaltyzoo.analysis.gametheory import (
+    best_response_gain,
+    bradley_terry,
+    payoff_matrix,
+    solve_zero_sum,
+)
+from penaltyzoo.analysis.tables import side_bias
+from penaltyzoo.core.provenance import provenance
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.league.ratings import Ratings
+from penaltyzoo.league.scenario_check import check_scenario
+from penaltyzoo.play.records import read_records
 
 
 def _frames(payoff: Mapping[str, Mapping[str, Sequence[int]]], keepers: Sequence[str],
@@ -85,52 +97,69 @@ def league_game(entries: Sequence[Any], payoff: Mapping[str, Mapping[str, Sequen
                            "keeper_mix": {k: float(w) for k, w in keeper_mix.items()},
                            "kicker_mix": {k: float(w) for k, w in kicker_mix.items()},
                            "tracked": {}}
-    held_out_keepers = names("keeper", False)
-    held_out_kickers = names("kicker", False)
     # held-out entries face the league: their rows and columns against the league's members
-    full, _, _ = _frames(payoff, list(rate.index) + held_out_keepers,
-                         list(rate.columns) + held_out_kickers)
+    full, _, _ = _frames(payoff, list(rate.index) + names("keeper", False),
+                         list(rate.columns) + names("kicker", False))
     # the guaranteed save rate of the keeper mixture against every kicker evaluated so far
     every = full.loc[list(rate.index)].dropna(axis=1)
     out["keeper_mix_worst_case_all"] = float(
         (keeper_mix.reindex(every.index).to_numpy() @ every.to_numpy()).min())
+    game = _Game(rate, full, keeper_mix, kicker_mix, value)
     for learner in tracked:
         mine = [e for e in entries if _get(e, "source") == learner and alive(e)]
         if not mine:
             continue
         latest = max(mine, key=lambda e: (_get(e, "generation"), _get(e, "version") or 0))
-        name, population = _get(latest, "name"), _get(latest, "population")
+        measured = game.exploitability(_get(latest, "name"), _get(latest, "population"))
+        if measured is not None:
+            out["tracked"][learner] = {"entry": _get(latest, "name"),
+                                       "population": _get(latest, "population"),
+                                       "generation": int(_get(latest, "generation")),
+                                       **measured}
+    return out
+
+
+@dataclass(frozen=True)
+class _Game:
+    """A solved league game: the pool's rates, every evaluated rate (``full``, held-out
+    entries included), the Nash mixtures and the value."""
+
+    rate: pd.DataFrame
+    full: pd.DataFrame
+    keeper_mix: pd.Series
+    kicker_mix: pd.Series
+    value: float
+
+    def exploitability(self, name: str, population: str) -> dict[str, float] | None:
+        """How entry ``name`` fares against the league: the best response's gain over the
+        value, its worst cases and its rate against the other side's Nash mixture; None
+        while a pair of it is not evaluated yet."""
+        rate, full = self.rate, self.full
         if population == "keeper":
             row = full.loc[[name], list(rate.columns)] if name in full.index else None
             if row is None or row.isna().to_numpy().any():
-                continue
-            gain = best_response_gain(row, i_row=name, value=value)
+                return None
+            gain = best_response_gain(row, i_row=name, value=self.value)
             worst = float(row.to_numpy().min())
             worst_all = float(full.loc[name].dropna().min())
             # how it fares against the league's equilibrium kickers (the value, for a Nash
             # keeper; less for a keeper the equilibrium would not play)
-            vs_nash = float(row.to_numpy()[0] @ kicker_mix.reindex(rate.columns).to_numpy())
+            vs_nash = float(row.to_numpy()[0] @ self.kicker_mix.reindex(rate.columns).to_numpy())
         else:
             col = full.loc[list(rate.index), [name]] if name in full.columns else None
             if col is None or col.isna().to_numpy().any():
-                continue
-            gain = best_response_gain(col, j_col=name, value=value)
+                return None
+            gain = best_response_gain(col, j_col=name, value=self.value)
             worst = float(col.to_numpy().max())
             worst_all = math.nan
-            vs_nash = float(keeper_mix.reindex(rate.index).to_numpy() @ col.to_numpy()[:, 0])
-        out["tracked"][learner] = {"entry": name, "population": population,
-                                   "generation": int(_get(latest, "generation")),
-                                   "exploitability": _clean(gain), "worst_case": worst,
-                                   "worst_case_all": worst_all, "vs_nash": vs_nash}
-    return out
+            vs_nash = float(self.keeper_mix.reindex(rate.index).to_numpy() @ col.to_numpy()[:, 0])
+        return {"exploitability": _clean(gain), "worst_case": worst,
+                "worst_case_all": worst_all, "vs_nash": vs_nash}
 
 
 def league_payoff(run_dir: str | Path) -> Any:
     """A league folder's payoff matrix (:class:`penaltyzoo.analysis.gametheory.Payoff`: save
     rate, trials and non-goals, keepers x kickers) from its evaluation matches."""
-    from penaltyzoo.analysis.gametheory import payoff_matrix
-    from penaltyzoo.play.records import read_records
-
     df = read_records(run_dir)
     return payoff_matrix(df[df["kind"] == "eval"])
 
@@ -159,14 +188,13 @@ def live_metrics(entries: Sequence[Any], payoff: Mapping[str, Any], cfg: Any) ->
     return out
 
 
-def summary_text(league: Any, metrics: Mapping[str, Any]) -> str:
-    """The periodic summary ``penaltyzoo league`` prints: progress, value, exploitability,
-    the top of the ratings."""
-    s, cfg = league.state, league.cfg
-    done = s["stage"] == "done"
+def summary_text(state: Mapping[str, Any], cfg: Any, metrics: Mapping[str, Any]) -> str:
+    """The periodic summary ``penaltyzoo league`` prints, from the league's committed state:
+    progress, value, exploitability, the top of the ratings."""
+    done = state["stage"] == "done"
     head = (f"[{cfg.name}] " + ("done" if done else
-                                f"generation {s['generation']}/{cfg.league.generations}")
-            + f": {s['trial']} trials, {len(league.entries)} entries")
+                                f"generation {state['generation']}/{cfg.league.generations}")
+            + f": {state['trial']} trials, {len(state['entries'])} entries")
     lines = [head]
     if metrics.get("value") is not None:
         parts = [f"league value (save rate) {metrics['value']:.3f}"]
@@ -176,8 +204,9 @@ def summary_text(league: Any, metrics: Mapping[str, Any]) -> str:
                 parts.append(f"latest {population} {metrics[f'latest_{population}']} "
                              f"exploitability {e:.3f}")
         lines.append("  " + "; ".join(parts))
+    ratings = Ratings.from_state(state["ratings"])
     for population in ("keeper", "kicker"):
-        top = league.ratings.top(population, cfg.ratings.top_k)
+        top = ratings.top(population, cfg.ratings.top_k)
         ranked = ", ".join(f"{r.player} {r.mu:.1f}±{r.sigma:.1f}" for r in top.itertuples())
         lines.append(f"  top {population}s: {ranked}")
     return "\n".join(lines)
@@ -187,8 +216,6 @@ def summary_text(league: Any, metrics: Mapping[str, Any]) -> str:
 
 
 def _side_bias(df: pd.DataFrame, keeper: str) -> dict[str, Any]:
-    from penaltyzoo.analysis.tables import side_bias
-
     rows = df[(df["keeper"] == keeper) & (df["kind"] == "eval")]
     if rows.empty:
         return {}
@@ -234,52 +261,25 @@ def summarise(run_dir: Path, cfg: Any, state: Mapping[str, Any], seed: int, comm
               backend: Any = None) -> dict[str, Any]:
     """The league's summary.json: headline numbers, mixtures, exploitability over the run,
     ratings (OpenSkill and the batch Bradley-Terry fit), provenance."""
-    from penaltyzoo.core.provenance import provenance
-    from penaltyzoo.envs.aec import raw_env
-    from penaltyzoo.league.ratings import Ratings
-    from penaltyzoo.play.records import read_records
-
     entries = state["entries"]
     payoff = state["payoff"]
     records = read_records(run_dir)
     game = league_game(entries, payoff, _tracked_learners(cfg))
     keepers = [e["name"] for e in entries if e["population"] == "keeper"]
     kickers = [e["name"] for e in entries if e["population"] == "kicker"]
-    rate, n, saves = _frames(payoff, keepers, kickers)
+    _, n, saves = _frames(payoff, keepers, kickers)
     bt_keep, bt_kick = bradley_terry(saves, n)
-    ratings = Ratings.from_state(state["ratings"]).table()
-    headline: dict[str, Any] = {"value": game.get("value"),
-                                "keeper_mix_worst_case_all": game.get("keeper_mix_worst_case_all")}
-    for population in ("keeper", "kicker"):
-        main = _main(cfg, population)
-        t = game.get("tracked", {}).get(main) if main else None
-        headline[f"latest_{population}"] = t["entry"] if t else None
-        headline[f"latest_{population}_exploitability"] = t["exploitability"] if t else None
-        headline[f"latest_{population}_worst_case"] = t["worst_case"] if t else None
-        headline[f"latest_{population}_vs_nash"] = t["vs_nash"] if t else None
-        if population == "keeper":
-            headline["latest_keeper_worst_case_all"] = t["worst_case_all"] if t else None
-    main_keeper = headline.get("latest_keeper")
-    if main_keeper:
-        headline["latest_keeper_side_bias"] = _side_bias(records, main_keeper).get("verdict")
-    held_out = []
-    for m in (*cfg.keepers, *cfg.kickers):
-        t = game.get("tracked", {}).get(m.name)
-        if m.learner and not m.in_pool and t:
-            item = {"learner": m.name, **t}
-            if t["population"] == "keeper":
-                item["side_bias"] = _side_bias(records, t["entry"]).get("verdict")
-            held_out.append(item)
     summary: dict[str, Any] = {
         "config": cfg.name, "seed": seed, "run_dir": str(run_dir), "status": state["stage"],
         "generations": state["generation"], "trials": state["trial"],
-        "entries": len(entries), "headline": headline, "held_out": held_out,
+        "entries": len(entries), "headline": _headline(game, cfg, records),
+        "held_out": _held_out(game, cfg, records),
         "keeper_mixture": [{"entry": k, "weight": w} for k, w in
                            game.get("keeper_mix", {}).items() if w > 1e-6],
         "kicker_mixture": [{"entry": k, "weight": w} for k, w in
                            game.get("kicker_mix", {}).items() if w > 1e-6],
         "history": history(entries, payoff, cfg, records),
-        "ratings": ratings.to_dict("records"),
+        "ratings": Ratings.from_state(state["ratings"]).table().to_dict("records"),
         "bradley_terry": [{"player": k, "population": "keeper", "elo": float(v)}
                           for k, v in bt_keep.items()]
         + [{"player": k, "population": "kicker", "elo": float(v)} for k, v in bt_kick.items()],
@@ -297,11 +297,42 @@ def summarise(run_dir: Path, cfg: Any, state: Mapping[str, Any], seed: int, comm
     return summary
 
 
+def _headline(game: Mapping[str, Any], cfg: Any, records: pd.DataFrame) -> dict[str, Any]:
+    """The league's value and the main learners' latest entries: exploitability, worst cases,
+    rate against the Nash mixture and, for the keeper, its side bias."""
+    headline: dict[str, Any] = {"value": game.get("value"),
+                                "keeper_mix_worst_case_all": game.get("keeper_mix_worst_case_all")}
+    for population in ("keeper", "kicker"):
+        main = _main(cfg, population)
+        t = game.get("tracked", {}).get(main) if main else None
+        headline[f"latest_{population}"] = t["entry"] if t else None
+        headline[f"latest_{population}_exploitability"] = t["exploitability"] if t else None
+        headline[f"latest_{population}_worst_case"] = t["worst_case"] if t else None
+        headline[f"latest_{population}_vs_nash"] = t["vs_nash"] if t else None
+        if population == "keeper":
+            headline["latest_keeper_worst_case_all"] = t["worst_case_all"] if t else None
+    main_keeper = headline.get("latest_keeper")
+    if main_keeper:
+        headline["latest_keeper_side_bias"] = _side_bias(records, main_keeper).get("verdict")
+    return headline
+
+
+def _held_out(game: Mapping[str, Any], cfg: Any, records: pd.DataFrame) -> list[dict[str, Any]]:
+    """The held-out learners' latest entries, measured against the league."""
+    held_out = []
+    for m in (*cfg.keepers, *cfg.kickers):
+        t = game.get("tracked", {}).get(m.name)
+        if m.learner and not m.in_pool and t:
+            item = {"learner": m.name, **t}
+            if t["population"] == "keeper":
+                item["side_bias"] = _side_bias(records, t["entry"]).get("verdict")
+            held_out.append(item)
+    return held_out
+
+
 def scenario_check_summary(name: str, trials: int, seed: int, backend: Any = None
                            ) -> dict[str, Any]:
     """:func:`penaltyzoo.league.scenario_check.check_scenario` as plain data."""
-    from penaltyzoo.league.scenario_check import check_scenario
-
     c = check_scenario(name, trials, seed, backend=backend)
     return {"scenario": name, "trials_per_pair": trials, "keepers": list(c.rate.index),
             "kickers": list(c.rate.columns), "rate": c.rate.to_numpy().tolist(),

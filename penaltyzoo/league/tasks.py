@@ -63,10 +63,6 @@ class MatchResult:
     kicker: str
     rows: list[dict[str, Any]]      # the env's trial records, each with its seed
 
-    @property
-    def keeper_wins(self) -> int:
-        return sum(r["outcome"] != "goal" for r in self.rows)
-
 
 @dataclass
 class TaskResult:

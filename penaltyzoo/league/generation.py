@@ -1,0 +1,116 @@
+"""What a generation plays: its tasks, built from the league's state.
+
+For each learner, in config order, one learning task: its ``matches_per_generation`` matches
+against opponents the matchmaker drew (:mod:`penaltyzoo.league.matchmaking`); then one
+evaluation task per keeper entry with pairs pending, playing each pending kicker.  Every seed
+derives from the league's seed and names only (a match's from its generation and index, an
+evaluation's from its pair, the matchmaker's from the generation and the learner), so the tasks
+are the same whoever builds them, on whatever backend they run.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.league.config import LeagueConfig
+from penaltyzoo.league.entries import Entry, Learner, other
+from penaltyzoo.league.matchmaking import Pick, choose_opponents
+from penaltyzoo.league.state import CheckpointStore, LeagueState
+from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task
+
+# match index -> the rated (keeper, kicker) of the match
+MatchIds = dict[int, tuple[str, str]]
+
+
+class Planner:
+    """Builds a league's tasks; ``store`` gives the checkpoints the tasks carry."""
+
+    def __init__(self, cfg: LeagueConfig, seed: int, env_kwargs: dict[str, Any],
+                 store: CheckpointStore) -> None:
+        self.cfg = cfg
+        self.seed = seed
+        self.env_kwargs = env_kwargs
+        self.store = store
+
+    def payload(self, who: Entry | Learner, learning: bool = False) -> AgentPayload:
+        """What a worker needs to build ``who``.  A learning agent's records say so: ``dqn@v3+``
+        is dqn learning on from version 3, ``dqn@v3`` the frozen version 3."""
+        if isinstance(who, Learner):
+            m = self.cfg.member(who.name)
+            return AgentPayload(who.label + ("+" if learning else ""), m.spec, dict(m.args),
+                                self.store.read(who.checkpoint), who.setup_seed)
+        return AgentPayload(who.name, who.spec, dict(who.args),
+                            self.store.read(who.checkpoint), 0)
+
+    def candidates(self, learner: Learner, state: LeagueState) -> tuple[list[str], list[str]]:
+        """(learners to self-play, pool entries) the matchmaker may draw for ``learner``."""
+        m = self.cfg.member(learner.name)
+        opp = other(learner.population)
+        rivals = [x for x in state.learners if x.population == opp]
+        mains = [x.name for x in rivals if self.cfg.member(x.name).role == "main"]
+        if m.opponents:
+            latest = [x.name for x in rivals if x.name in m.opponents]
+            pool = [e.name for e in state.entries if e.population == opp and e.version is None
+                    and e.name in m.opponents]
+        elif m.role == "exploiter":
+            latest, pool = mains, []
+        else:
+            latest = mains
+            pool = [e.name for e in state.entries if e.population == opp and e.in_pool]
+        return latest, pool
+
+    def _picks(self, learner: Learner, state: LeagueState, generation: int) -> list[Pick]:
+        mm = self.cfg.matchmaking_of(learner.name)
+        latest, pool = self.candidates(learner, state)
+        rng = np.random.default_rng(derive_seed(self.seed, "matchmaking", generation,
+                                                learner.name))
+        return choose_opponents(rng, self.cfg.league.matches_per_generation, mm.model_dump(),
+                                latest, pool, state.win_rates[learner.name].rate,
+                                mm.pfsp_weighting, mm.pfsp_p)
+
+    def generation(self, state: LeagueState, generation: int) -> tuple[list[Task], MatchIds]:
+        """Generation ``generation``'s tasks: the learners' (in order), then the evaluations;
+        and who is rated in each match."""
+        g = generation
+        by_name = {e.name: e for e in state.entries}
+        learners = {x.name: x for x in state.learners}
+        tasks: list[Task] = []
+        ids: MatchIds = {}
+        index = 0
+        for learner in state.learners:
+            plans = []
+            for pick in self._picks(learner, state, g):
+                # a learner's latest weights are rated as the learner, an entry as itself
+                opponent = learners[pick.opponent] if pick.mode == "self_play" else (
+                    by_name[pick.opponent])
+                plans.append(MatchPlan(index, self.payload(opponent),
+                                       derive_seed(self.seed, "match", g, index),
+                                       self.cfg.league.trials_per_match))
+                pair = (learner.name, opponent.name)
+                ids[index] = pair if learner.population == "keeper" else pair[::-1]
+                index += 1
+            tasks.append(Task(f"g{g:04d}/{learner.name}", self.env_kwargs, learner.population,
+                              self.payload(learner, learning=True), True, tuple(plans)))
+        tasks += self.evaluations(state, f"g{g:04d}", index, ids)
+        return tasks, ids
+
+    def evaluations(self, state: LeagueState, phase: str, first_index: int, ids: MatchIds
+                    ) -> list[Task]:
+        """One task per keeper entry with pairs pending: it plays each pending kicker."""
+        by_name = {e.name: e for e in state.entries}
+        pending = state.data["pending"]
+        tasks, index = [], first_index
+        for keeper in dict.fromkeys(k for k, _ in pending):
+            plans = []
+            for kicker in (c for k, c in pending if k == keeper):
+                plans.append(MatchPlan(index, self.payload(by_name[kicker]),
+                                       derive_seed(self.seed, "eval", keeper, kicker),
+                                       self.cfg.league.eval_trials))
+                ids[index] = (keeper, kicker)
+                index += 1
+            tasks.append(Task(f"{phase}/eval/{keeper}", self.env_kwargs, "keeper",
+                              self.payload(by_name[keeper]), False, tuple(plans)))
+        return tasks

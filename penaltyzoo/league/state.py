@@ -1,0 +1,151 @@
+"""A league's state: its state.json dict, the entries, learners, ratings and win rates read from
+it, the league it starts as, and the checkpoints it names.
+
+The dict is what is saved; :class:`LeagueState` keeps the parts that change during a generation
+as objects and writes them back into it (:meth:`LeagueState.to_dict`) when the generation is
+committed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from penaltyzoo.core.files import atomic_write_bytes
+from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.actions import shot_label
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.league.config import LeagueConfig, Member
+from penaltyzoo.league.entries import (
+    POPULATIONS,
+    Entry,
+    Learner,
+    pending_pairs,
+    snapshot_entry,
+)
+from penaltyzoo.league.matchmaking import WinRates
+from penaltyzoo.league.ratings import Ratings
+from penaltyzoo.league.tasks import checkpoint_bytes
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.train.run_folder import RunFolder
+
+STATE_VERSION = 1
+
+
+class CheckpointStore:
+    """The league's checkpoints, as bytes, in its folder's checkpoints/, cached: a generation
+    hands the same snapshot to many tasks."""
+
+    def __init__(self, folder: RunFolder) -> None:
+        self.folder = folder
+        self._cache: dict[str, bytes] = {}
+
+    def write(self, name: str, data: bytes) -> str:
+        atomic_write_bytes(self.folder.checkpoint(name), data)
+        self._cache[name] = data
+        return name
+
+    def read(self, name: str | None) -> bytes | None:
+        if name is None:
+            return None
+        if name not in self._cache:
+            self._cache[name] = self.folder.checkpoint(name).read_bytes()
+        return self._cache[name]
+
+    def prune(self, keep: set[str | None]) -> None:
+        """Delete the checkpoints nothing refers to any more."""
+        for name in self.folder.prune_checkpoints(keep):
+            self._cache.pop(name, None)
+
+
+@dataclass
+class LeagueState:
+    """The league as it stands; ``data`` is the state.json dict (stage, generation, trial,
+    payoff counts, pending pairs, learner statistics, ...)."""
+
+    data: dict[str, Any]
+    entries: list[Entry]
+    learners: list[Learner]
+    ratings: Ratings
+    win_rates: dict[str, WinRates]
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], cfg: LeagueConfig) -> LeagueState:
+        win_rates = {name: WinRates(cfg.matchmaking_of(name).pfsp_window, history)
+                     for name, history in data["win_rates"].items()}
+        return cls(data, [Entry(**e) for e in data["entries"]],
+                   [Learner(**x) for x in data["learners"]],
+                   Ratings.from_state(data["ratings"]), win_rates)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The state.json dict, with the entries, learners, ratings and win rates as now."""
+        d = self.data
+        d["entries"] = [asdict(e) for e in self.entries]
+        d["learners"] = [asdict(x) for x in self.learners]
+        d["ratings"] = self.ratings.state_dict()
+        d["win_rates"] = {k: w.state_dict() for k, w in self.win_rates.items()}
+        return d
+
+    def checkpoints(self) -> set[str | None]:
+        """Every checkpoint the league still needs."""
+        return ({e.checkpoint for e in self.entries} | {x.checkpoint for x in self.learners}
+                | {x.initial for x in self.learners})
+
+
+def initial_state(cfg: LeagueConfig, seed: int, env_kwargs: dict[str, Any],
+                  store: CheckpointStore) -> dict[str, Any]:
+    """The state.json of a new league: learners at version 0, fixed entries, initial
+    snapshots, the probe shots, everyone rated."""
+    env = raw_env(**env_kwargs)
+    entries: list[Entry] = []
+    learners: list[Learner] = []
+    ratings = Ratings(cfg.ratings.model, cfg.ratings.tau)
+    for population in POPULATIONS:
+        for m in cfg.members(population):
+            if m.learner:
+                _add_learner(cfg, m, population, seed, env, store, entries, learners, ratings)
+            else:
+                _add_fixed(m, population, store, entries, ratings)
+    if cfg.league.probe_shots:
+        for shot in env.kicker_action_table:
+            label = shot_label(shot.angle, shot.power)
+            entries.append(Entry(label, "kicker", "fixed",
+                                 {"angle": shot.angle, "power": shot.power},
+                                 None, "probe_shots", None, 0, False))
+            ratings.add(label, "kicker", frozen=True)
+    env.close()
+    state = {"version": STATE_VERSION, "kind": "league", "stage": "train", "generation": 0,
+             "trial": 0, "entries": [asdict(e) for e in entries],
+             "learners": [asdict(x) for x in learners], "ratings": ratings.state_dict(),
+             "win_rates": {x.name: {} for x in learners}, "payoff": {},
+             "learner_stats": {}, "wall_seconds": 0.0, "interruptions": 0}
+    state["pending"] = pending_pairs(entries, state["payoff"])
+    return state
+
+
+def _add_learner(cfg: LeagueConfig, m: Member, population: str, seed: int, env: raw_env,
+                 store: CheckpointStore, entries: list[Entry], learners: list[Learner],
+                 ratings: Ratings) -> None:
+    """A learner at version 0 (from its checkpoint, if it names one), with its initial
+    snapshot if the config asks for it."""
+    setup_seed = derive_seed(seed, "learner", m.name)
+    agent = build_agent(m.spec, population, env, setup_seed, **m.args)
+    if m.checkpoint is not None:
+        agent.load(m.checkpoint)
+    file = store.write(f"{m.name}@v0.ckpt", checkpoint_bytes(agent))
+    learners.append(Learner(m.name, population, 0, file, file, setup_seed))
+    ratings.add(m.name, population, frozen=False)
+    if cfg.snapshots_of(m.name).initial:
+        entries.append(snapshot_entry(learners[-1], m, 0))
+        ratings.add(entries[-1].name, population, frozen=True, like=m.name)
+
+
+def _add_fixed(m: Member, population: str, store: CheckpointStore, entries: list[Entry],
+               ratings: Ratings) -> None:
+    file = None
+    if m.checkpoint is not None:
+        file = store.write(f"{m.name}.ckpt", Path(m.checkpoint).read_bytes())
+    entries.append(Entry(m.name, population, m.spec, dict(m.args), file, m.name, None, 0,
+                         m.in_pool))
+    ratings.add(m.name, population, frozen=True)
