@@ -29,7 +29,7 @@ def test_reading_names_the_file_and_what_it_should_be(tmp_path):
 
 
 def test_the_command_line_reads_toml_literals():
-    from penaltyzoo.cli.main import _literal
+    from penaltyzoo.cli.players import literal as _literal
 
     assert _literal("[-30, 30]") == [-30, 30]
     assert _literal("{a = 1}") == {"a": 1}

@@ -11,11 +11,12 @@ import argparse
 from pathlib import Path
 
 from penaltyzoo.cli.common import command_line
+from penaltyzoo.league.config import load_league_config
+from penaltyzoo.league.coordinator import League, default_league_dir
+from penaltyzoo.league.report import write_league_report
 
 
-def add_league_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("league", help="league self-play of keepers and kickers (resumes if "
-                                      "interrupted); payoff matrix, Nash, ratings")
+def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("config", type=Path, help="a league TOML, e.g. configs/league-small.toml")
     p.add_argument("--seed", type=int, help="the league's seed (default: the config's)")
     p.add_argument("--out", type=Path, help="league folder (default: RUNS/<name>-seed<seed>)")
@@ -27,14 +28,9 @@ def add_league_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--report", type=Path, metavar="DIR",
                    help="also write DIR/league.md and its figures when the league ends")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(func=cmd_league)
 
 
-def cmd_league(args: argparse.Namespace) -> int:
-    from penaltyzoo.league.config import load_league_config
-    from penaltyzoo.league.coordinator import League, default_league_dir
-    from penaltyzoo.league.report import write_league_report
-
+def run(args: argparse.Namespace) -> int:
     overrides: dict = {}
     if args.seed is not None:
         overrides["seed"] = args.seed

@@ -9,12 +9,19 @@ table.
 
 from __future__ import annotations
 
-import json
+import argparse
 from pathlib import Path
 
-from penaltyzoo.cli.common import print_summary
+from penaltyzoo.analysis.tables import outcome_table
+from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.cli.report import report_runs
 from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.play.agent import build_agent
+from penaltyzoo.play.frames import play_frames, save_frames
+from penaltyzoo.play.records import read_records
 from penaltyzoo.train.config import parse_config
+from penaltyzoo.train.run import TrainingRun
 
 DEMO_CONFIG = {
     "name": "demo",
@@ -33,30 +40,43 @@ DEMO_CONFIG = {
 }
 
 
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=Path, default=Path("runs/demo"), help="folder (default runs/demo)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--max-trials", type=int, default=1500, help="training budget (default 1500)")
+    p.add_argument("--no-progress", action="store_true")
+
+
+def run(args: argparse.Namespace) -> int:
+    return run_demo(Path(args.out), seed=args.seed, max_trials=args.max_trials,
+                    progress=not args.no_progress, command=command_line())
+
+
 def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = True,
              command: str = "penaltyzoo demo") -> int:
-    from penaltyzoo.analysis.tables import outcome_table
-    from penaltyzoo.cli.report import report_runs
-    from penaltyzoo.envs.aec import raw_env
-    from penaltyzoo.play.agent import build_agent
-    from penaltyzoo.play.frames import play_frames, save_frames
-    from penaltyzoo.play.records import read_records
-    from penaltyzoo.train.run import TrainingRun
-
     cfg = parse_config({**DEMO_CONFIG, "seed": seed})
-    summary = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
-                          command=command).run()
+    training = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
+                           command=command)
+    summary = training.run()
     print_summary(summary)
     if summary.get("status") == "interrupted":
         return 130
     records = read_records(out / "run")
     print("\noutcomes of the greedy evaluation:")
     print(outcome_table(records[records["phase"] == "eval"]).to_string(index=False))
+    gif, png = render_penalties(cfg.env, cfg.keeper.args, training, seed, out)
+    paths = report_runs([out / "run"], out / "report", command)
+    print(f"\n{gif}\n{png}\n{paths['markdown']}")
+    return 0
 
-    env = raw_env(render_mode="rgb_array", **cfg.env)
-    keeper = build_agent("dqn", "keeper", env, seed, **cfg.keeper.args)
-    state = json.loads((out / "run" / "state.json").read_text(encoding="utf-8"))
-    keeper.load(out / "run" / "checkpoints" / state["keeper_ckpt"])
+
+def render_penalties(env_kwargs: dict, keeper_args: dict, training: TrainingRun, seed: int,
+                     out: Path) -> tuple[Path, Path]:
+    """Four penalties of the trained keeper against the thesis's kicker, as a GIF and a PNG
+    strip; prints where each shot went."""
+    env = raw_env(render_mode="rgb_array", **env_kwargs)
+    keeper = build_agent("dqn", "keeper", env, seed, **keeper_args)
+    keeper.load(training.folder.checkpoint(training.folder.read_state()["keeper_ckpt"]))
     keeper.train(False)
     kicker = build_agent("spread", "kicker", env, derive_seed(seed, "render", "kicker"),
                          angle_range=[-30, 30])
@@ -67,6 +87,4 @@ def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = 
     for r in shots:
         print(f"  {r['outcome']:8s} shot {r['shot_angle_deg']:+5.1f} deg -> "
               f"y {r['crossing_y']:+5.2f} m ({r['side']})")
-    paths = report_runs([out / "run"], out / "report", command)
-    print(f"\n{gif}\n{png}\n{paths['markdown']}")
-    return 0
+    return gif, png

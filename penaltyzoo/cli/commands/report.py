@@ -1,0 +1,20 @@
+"""``penaltyzoo report RUN_DIR...``: the side-bias report (md, html, png) of one or more runs."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from penaltyzoo.cli.common import command_line
+from penaltyzoo.cli.report import report_runs
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("run_dirs", nargs="+", type=Path, help="run folders (finished or running)")
+    p.add_argument("--out", type=Path, help="report folder (default: RUN_DIR/report)")
+
+
+def run(args: argparse.Namespace) -> int:
+    for path in report_runs(args.run_dirs, args.out, command_line()).values():
+        print(path)
+    return 0

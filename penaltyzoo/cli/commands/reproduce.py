@@ -1,0 +1,39 @@
+"""``penaltyzoo reproduce thesis|side-bias``: rerun the thesis's experiments
+(results/thesis-reproduction.md) or the side-bias study (results/side-bias.md)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from penaltyzoo.cli.common import command_line
+from penaltyzoo.studies.side_bias import run_study
+from penaltyzoo.studies.thesis import reproduce
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("what", choices=["thesis", "side-bias"], help="which study")
+    p.add_argument("--seeds", type=int, default=10, help="seeds per config (default 10)")
+    p.add_argument("--seed-start", type=int, default=1)
+    p.add_argument("--runs", type=Path, help="run folders, kept so the command resumes "
+                   "(default runs/<what>)")
+    p.add_argument("--out", type=Path, default=Path("results"), help="report folder")
+    p.add_argument("--configs", type=Path, default=Path("configs"), help="config folder")
+    p.add_argument("--workers", type=int, help="processes (default: one per core)")
+    p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 peer")
+    p.add_argument("--no-ablations", action="store_true", help="skip the ablation runs")
+    p.add_argument("--no-progress", action="store_true")
+
+
+def run(args: argparse.Namespace) -> int:
+    seeds = list(range(args.seed_start, args.seed_start + args.seeds))
+    runs = args.runs or Path("runs") / args.what
+    if args.what == "side-bias":
+        path = run_study(seeds, runs, args.out, args.configs, workers=args.workers,
+                         command=command_line(), progress=not args.no_progress)
+    else:
+        path = reproduce(seeds, runs, args.out, args.configs, workers=args.workers,
+                         command=command_line(), progress=not args.no_progress,
+                         sb3=not args.no_sb3, ablations=not args.no_ablations)
+    print(path)
+    return 0
