@@ -80,3 +80,17 @@ def test_report_works_on_a_running_run_and_refuses_foreign_folders(lefty, tmp_pa
     with pytest.raises(FileNotFoundError):
         load_run(tmp_path / "missing")
     json.loads((tmp_path / "run" / "state.json").read_text())
+
+
+def test_a_probe_cut_short_is_played_again_on_resume(lefty, tmp_path):
+    cfg = parse_config(_cfg(lefty))
+    straight = TrainingRun(cfg, tmp_path / "straight", progress=False).run()
+    first = TrainingRun(cfg, tmp_path / "cut", progress=False, stop_after=80).run()
+    assert first["status"] == "interrupted"
+    # stopped 50 trials into the probe: they are forgotten, the probe plays again
+    assert len(read_records(tmp_path / "cut")) == 30
+    again = TrainingRun(cfg, tmp_path / "cut", progress=False).run()
+    assert again["probes"] == straight["probes"]
+    a = read_records(tmp_path / "straight").drop(columns=["run"])
+    b = read_records(tmp_path / "cut").drop(columns=["run"])
+    assert a.equals(b)
