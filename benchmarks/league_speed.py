@@ -26,13 +26,18 @@ import tempfile
 import time
 from pathlib import Path
 
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.scenarios import scenario_env
+from penaltyzoo.league.backends import LocalBackend
+from penaltyzoo.league.config import load_league_config
+from penaltyzoo.league.coordinator import League
+from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
+from penaltyzoo.play.records import read_records
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _warm(backend) -> None:
-    from penaltyzoo.envs.scenarios import scenario_env
-    from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
-
     env = scenario_env("contested")
     oracle = AgentPayload("oracle", "oracle")
     tasks = [Task(f"warm/{i}", env, "keeper", oracle, False,
@@ -43,10 +48,6 @@ def _warm(backend) -> None:
 
 def eval_workload(backend, matches: int, trials: int) -> float:
     """Matches per second of ``matches`` frozen matches (oracle vs each pure shot in turn)."""
-    from penaltyzoo.envs.aec import raw_env
-    from penaltyzoo.envs.scenarios import scenario_env
-    from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
-
     env = scenario_env("contested")
     shots = raw_env(**env).kicker_action_table
     tasks = []
@@ -62,10 +63,6 @@ def eval_workload(backend, matches: int, trials: int) -> float:
 
 def league_workload(backend, config: Path, generations: int, out: Path) -> tuple[float, int]:
     """Matches per second of a league's generations; returns (rate, matches)."""
-    from penaltyzoo.league.config import load_league_config
-    from penaltyzoo.league.coordinator import League
-    from penaltyzoo.play.records import read_records
-
     cfg = load_league_config(config, {"league": {"generations": generations}})
     start = time.perf_counter()
     League(cfg, out, progress=False, backend=backend).run()
@@ -82,9 +79,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--eval-matches", type=int, default=40)
     parser.add_argument("--eval-trials", type=int, default=200)
     args = parser.parse_args(argv)
-
-    from penaltyzoo.league.backends import LocalBackend
-    from penaltyzoo.play.records import read_records
 
     results: dict[str, dict[str, float]] = {"evaluation": {}, "league": {}}
     with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:
