@@ -1,2 +1,3 @@
-"""Leagues: populations, snapshots, matchmaking, worker tasks, backends, ratings and the league's
-report."""
+"""Leagues: configs, populations (entries) and their state, a generation's tasks (generation,
+tasks), where they run (backends), how results apply (results), matchmaking, ratings, the
+league's numbers (metrics) and its report."""

@@ -1,1 +1,3 @@
-"""Training: configs, curricula, the resumable training run and multi-seed experiments."""
+"""Training: configs (config), curricula (curriculum) and their phase hooks (hooks), the run
+folder shared with leagues (run_folder), the resumable training run (run) and its summary
+(summary), and multi-seed experiments (experiment)."""
