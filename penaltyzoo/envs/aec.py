@@ -36,6 +36,7 @@ from penaltyzoo.envs.actions import (
 )
 from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
 from penaltyzoo.envs.rewards import KeeperReward
+from penaltyzoo.envs.roles import RoleDescription, check_role
 from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import Preset, make_preset
 
@@ -190,6 +191,22 @@ class raw_env(AECEnv):
 
     def action_space(self, agent: str) -> spaces.Space:
         return self.action_spaces[agent]
+
+    def describe(self, role: str) -> RoleDescription:
+        """What a player of ``role`` ("keeper" or "kicker") is told about this game: its agent
+        id, spaces, action table, the left-right mirrors of its observations and actions, the
+        preset and the env's configuration."""
+        if check_role(role) == "keeper":
+            agent, encoder, table = KEEPER, self.keeper_obs, self.keeper_action_table
+            action_mirror = self.keeper_mirror_action
+        else:
+            agent, encoder, table = KICKER, self.kicker_obs, self.kicker_action_table
+            action_mirror = mirror_permutation(table) if table else None
+        return RoleDescription(
+            role=role, agent=agent, observation_space=self.observation_spaces[agent],
+            action_space=self.action_spaces[agent], actions=tuple(table),
+            observation_mirror=encoder.mirror, action_mirror=action_mirror,
+            preset=self.preset, config=dict(self.config))
 
     # ------------------------------------------------------------------ reset
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:

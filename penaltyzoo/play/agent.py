@@ -33,8 +33,10 @@ from typing import Any, Protocol, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
+from pettingzoo import AECEnv
 
-from penaltyzoo.envs.actions import Action, mirror_permutation
+from penaltyzoo.envs.actions import Action
+from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.observations import SignedPermutation
 
 __all__ = [
@@ -255,30 +257,27 @@ def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:
     return agent
 
 
-def agent_context(env: Any, role: str, seed: int = 0) -> AgentContext:
-    """What an agent of ``role`` is told about a penalty ``raw_env`` (its spaces, physics and
-    the left-right reflections of its observations and actions)."""
+def agent_context(env: AECEnv, role: str, seed: int = 0) -> AgentContext:
+    """What an agent of ``role`` is told about a penalty env (``penaltyzoo.env()`` or
+    ``raw_env``, wrapped or not): the env's descriptions of the two roles
+    (:meth:`~penaltyzoo.envs.aec.raw_env.describe`) in the agent's terms."""
     _check_role(role)
+    if not (isinstance(env, AECEnv) and isinstance(env.unwrapped, raw_env)):
+        raise TypeError(f"agents are set up against a penaltyzoo env (penaltyzoo.env() or "
+                        f"raw_env, wrapped or not), got {type(env).__qualname__}")
     raw = env.unwrapped
-    agent_id = raw.KEEPER_ID if role == "keeper" else raw.KICKER_ID
-    if role == "keeper":
-        mirror_obs = raw.keeper_obs.mirror
-        mirror_act = raw.keeper_mirror_action
-    else:
-        mirror_obs = raw.kicker_obs.mirror
-        mirror_act = (mirror_permutation(raw.kicker_action_table)
-                      if raw.kicker_action_table else None)
+    own, keeper, kicker = raw.describe(role), raw.describe("keeper"), raw.describe("kicker")
     return AgentContext(
         role=role,
-        observation_space=raw.observation_space(agent_id),
-        action_space=raw.action_space(agent_id),
-        preset=raw.preset,
-        env_config=dict(raw.config),
+        observation_space=own.observation_space,
+        action_space=own.action_space,
+        preset=own.preset,
+        env_config=dict(own.config),
         seed=int(seed),
-        keeper_actions=tuple(raw.keeper_action_table),
-        kicker_actions=tuple(raw.kicker_action_table),
-        mirror_observation=mirror_obs,
-        mirror_action=mirror_act,
+        keeper_actions=keeper.actions,
+        kicker_actions=kicker.actions,
+        mirror_observation=own.observation_mirror,
+        mirror_action=own.action_mirror,
     )
 
 
