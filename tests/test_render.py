@@ -1,24 +1,56 @@
-"""Rendering: rgb_array frames, and human mode on SDL's dummy driver (set in conftest)."""
+"""Rendering: rgb_array frames, human mode on SDL's dummy driver (set in conftest), and the
+env without pygame (an optional dependency, the ``render`` extra)."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import penaltyzoo
 
-pytest.importorskip("pygame")
-
 KICKER, KEEPER = penaltyzoo.KICKER, penaltyzoo.KEEPER
+needs_pygame = pytest.mark.skipif(importlib.util.find_spec("pygame") is None,
+                                  reason="pygame (the render extra) is not installed")
+
+WITHOUT_PYGAME = """
+import sys
+sys.modules["pygame"] = None                 # as if not installed: `import pygame` fails
+import penaltyzoo
+from penaltyzoo.envs.render import Renderer
+e = penaltyzoo.env(render_mode="rgb_array")
+e.reset(seed=0)
+e.step([0.0, 40.0])
+e.step(0)                                    # playing needs no pygame
+try:
+    e.render()
+except ImportError as err:
+    assert "penaltyzoo[render]" in str(err), err
+else:
+    raise SystemExit("render() without pygame must raise an ImportError naming the extra")
+"""
 
 
+def test_the_env_loads_and_plays_without_pygame_and_says_what_drawing_needs():
+    subprocess.run([sys.executable, "-c", WITHOUT_PYGAME], check=True, timeout=120)
+
+
+def test_importing_the_package_does_not_import_pygame():
+    code = "import sys, penaltyzoo, penaltyzoo.envs.render; assert 'pygame' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+@needs_pygame
 def test_sdl_drivers_are_dummy():
     assert os.environ["SDL_VIDEODRIVER"] == "dummy"
     assert os.environ["SDL_AUDIODRIVER"] == "dummy"
 
 
+@needs_pygame
 @pytest.mark.parametrize("preset", ["hfo", "spl"])
 def test_rgb_array_frames_are_uint8_images_that_follow_the_ball(preset):
     e = penaltyzoo.env(render_mode="rgb_array", preset=preset, noise=False,
@@ -44,6 +76,7 @@ def test_rgb_array_frames_are_uint8_images_that_follow_the_ball(preset):
     e.close()
 
 
+@needs_pygame
 def test_human_mode_returns_none_on_the_dummy_driver():
     e = penaltyzoo.env(render_mode="human")
     e.unwrapped.metadata = {**e.unwrapped.metadata, "render_fps": 10_000}

@@ -35,6 +35,7 @@ from penaltyzoo.envs.actions import (
     mirror_permutation,
 )
 from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
+from penaltyzoo.envs.render import Renderer
 from penaltyzoo.envs.rewards import KeeperReward
 from penaltyzoo.envs.roles import RoleDescription, check_role
 from penaltyzoo.sim.physics import Simulator
@@ -329,8 +330,6 @@ class raw_env(AECEnv):
             gymnasium.logger.warn("render() called without a render_mode; set render_mode.")
             return None
         if self._renderer is None:
-            from penaltyzoo.envs.render import Renderer
-
             self._renderer = Renderer(self.preset, self.render_mode, self.metadata["render_fps"])
         return self._renderer.draw(self.sim)
 

@@ -1,6 +1,8 @@
 """Top-down drawing of a penalty: pitch, goal, posts, keeper and its capture radius, ball, trail.
 
-pygame (the ``render`` extra, pygame-ce) is imported only when something is drawn.
+pygame (the ``render`` extra, pygame-ce) is an optional dependency: it is imported when a
+:class:`Renderer` is made, so this module (and the env, which imports it) loads without it, and
+only drawing asks for it.
 """
 
 from __future__ import annotations
