@@ -1,59 +1,39 @@
 """Playing trials: any keeper against any kicker through the AEC env, one record per trial.
 
-The loop is the AEC loop written out for the two known agents (the kicker shoots once, the keeper
-acts until the end), so a learner sees exactly the ``(obs, action, reward, next_obs, terminated,
-truncated)`` a PettingZoo ``agent_iter`` loop would give it, without the iterator's overhead.
+A :class:`Match` plays each trial through the trial loop (:func:`penaltyzoo.play.loop.
+play_trial`): the kicker shoots once, the keeper acts until the end, each learning from what a
+PettingZoo ``agent_iter`` loop would give it.  Hooks given to a match watch every trial it plays.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from penaltyzoo.core.seeds import trial_seed
-from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
+from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent
+from penaltyzoo.play.loop import Trial, TrialHook, play_trial
 from penaltyzoo.play.records import SCHEMA_VERSION
 
 __all__ = ["Match", "full_record", "trial_seed"]
 
 
 class Match:
-    """A keeper and a kicker in one environment."""
+    """A keeper and a kicker in one environment (``hooks``: :class:`TrialHook` s that watch
+    every trial)."""
 
-    def __init__(self, env: raw_env, keeper: Agent, kicker: Agent) -> None:
+    def __init__(self, env: raw_env, keeper: Agent, kicker: Agent,
+                 hooks: Sequence[TrialHook] = ()) -> None:
         self.env = env.unwrapped
         self.keeper = keeper
         self.kicker = kicker
+        self.trial = Trial(self.env, hooks)
 
     def play(self, seed: int, learn: bool = True, learn_kicker: bool | None = None
              ) -> dict[str, Any]:
         """One trial; returns the env's trial record (outcome, shot, keeper's reward...)."""
-        env, keeper, kicker = self.env, self.keeper, self.kicker
-        learn_kicker = learn if learn_kicker is None else learn_kicker
-        env.reset(seed=seed)
-        kick_obs = env.observe(KICKER)
-        kick = kicker.act(kick_obs, env.infos[KICKER])
-        env.step(kick)
-        obs, info = env.observe(KEEPER), env.infos[KEEPER]
-        terminations, truncations, rewards = env.terminations, env.truncations, env.rewards
-        while True:
-            action = keeper.act(obs, info)
-            env.step(action)
-            next_obs = env.observe(KEEPER)
-            terminated, truncated = terminations[KEEPER], truncations[KEEPER]
-            if learn:
-                keeper.learn(obs, action, rewards[KEEPER], next_obs, terminated, truncated)
-            if terminated or truncated:
-                break
-            obs, info = next_obs, env.infos[KEEPER]
-        record = env.infos[KEEPER]["record"]
-        if learn_kicker:
-            kicker.learn(kick_obs, kick, record["kicker_reward"], env.observe(KICKER),
-                         terminations[KICKER], truncations[KICKER])
-        keeper.end_trial(record)
-        kicker.end_trial(record)
-        return record
+        return play_trial(self.trial, self.keeper, self.kicker, seed, learn, learn_kicker)
 
 
 def full_record(record: Mapping[str, Any], *, run: str, phase: str, trial: int, seed: int,
