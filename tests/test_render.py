@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 
 import penaltyzoo
+from penaltyzoo.play.frames import FrameRecorder, play_frames
+from penaltyzoo.play.match import Match
 
 KICKER, KEEPER = penaltyzoo.KICKER, penaltyzoo.KEEPER
 needs_pygame = pytest.mark.skipif(importlib.util.find_spec("pygame") is None,
@@ -94,3 +96,27 @@ def test_render_without_a_mode_warns_and_returns_none():
     e.reset(seed=0)
     with pytest.warns(UserWarning, match="render_mode"):
         assert e.render() is None
+
+
+@needs_pygame
+def test_play_frames_draws_the_kick_and_every_keeper_step_through_a_hook():
+    env = penaltyzoo.env(render_mode="rgb_array", max_cycles=12)
+    keeper = penaltyzoo.build_agent("oracle", "keeper", env, 0)
+    kicker = penaltyzoo.build_agent("spread", "kicker", env, 1)
+    frames, records = play_frames(env, keeper, kicker, 2, seed=3)
+    assert [len(f) for f in frames] == [r["keeper_steps"] + 1 for r in records]
+    assert all(f.dtype == np.uint8 for trial in frames for f in trial)
+    # the same recorder on any match: the frames follow the trials it plays
+    recorder = FrameRecorder()
+    match = Match(env, keeper, kicker, hooks=[recorder])
+    again = [match.play(s, learn=False) for s in (3, 4)]
+    assert len(recorder.trials) == 2
+    assert [len(f) for f in recorder.trials] == [r["keeper_steps"] + 1 for r in again]
+
+
+def test_frames_need_an_rgb_array_env():
+    env = penaltyzoo.env()
+    agents = (penaltyzoo.build_agent("still", "keeper", env), penaltyzoo.build_agent(
+        "fixed", "kicker", env))
+    with pytest.raises(ValueError, match="render_mode='rgb_array'.*None"):
+        play_frames(env, *agents, 1, seed=0)

@@ -2,36 +2,53 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pettingzoo import AECEnv
 
 from penaltyzoo.core.seeds import trial_seed
-from penaltyzoo.envs.aec import KEEPER, KICKER
 from penaltyzoo.play.agent import Agent
+from penaltyzoo.play.loop import Step, Trial, TrialHook
+from penaltyzoo.play.match import Match
 
 
-def play_frames(env, keeper: Agent, kicker: Agent, trials: int, seed: int
+def _check_rgb_array(env: AECEnv) -> None:
+    if env.unwrapped.render_mode != "rgb_array":
+        raise ValueError("frames need an env made with render_mode='rgb_array', got "
+                         f"render_mode={env.unwrapped.render_mode!r}")
+
+
+class FrameRecorder(TrialHook):
+    """A trial hook that draws a frame after the kick and after every keeper step:
+    ``trials`` holds each finished trial's frames (the env needs render_mode 'rgb_array')."""
+
+    def __init__(self) -> None:
+        self.trials: list[list[np.ndarray]] = []
+        self._frames: list[np.ndarray] = []
+
+    def on_kick(self, trial: Trial) -> None:
+        _check_rgb_array(trial.env)
+        self._frames = [trial.env.render()]
+
+    def on_step(self, trial: Trial, step: Step) -> None:
+        self._frames.append(trial.env.render())
+
+    def on_end(self, trial: Trial, record: Mapping[str, Any]) -> None:
+        self.trials.append(self._frames)
+
+
+def play_frames(env: AECEnv, keeper: Agent, kicker: Agent, trials: int, seed: int
                 ) -> tuple[list[list[np.ndarray]], list[dict[str, Any]]]:
-    """Frames of each of ``trials`` penalties (env with render_mode rgb_array) and their records."""
-    env = env.unwrapped
-    if env.render_mode != "rgb_array":
-        raise ValueError("play_frames needs an env made with render_mode='rgb_array'")
-    all_frames, records = [], []
-    for t in range(trials):
-        env.reset(seed=trial_seed(seed, t))
-        env.step(kicker.act(env.observe(KICKER), env.infos[KICKER]))
-        frames = [env.render()]
-        while not (env.terminations[KEEPER] or env.truncations[KEEPER]):
-            env.step(keeper.act(env.observe(KEEPER), env.infos[KEEPER]))
-            frames.append(env.render())
-        record = env.infos[KEEPER]["record"]
-        keeper.end_trial(record)
-        kicker.end_trial(record)
-        all_frames.append(frames)
-        records.append(record)
-    return all_frames, records
+    """Frames of each of ``trials`` penalties (env with render_mode rgb_array) and their records;
+    nobody learns."""
+    _check_rgb_array(env)
+    recorder = FrameRecorder()
+    match = Match(env, keeper, kicker, hooks=[recorder])
+    records = [match.play(trial_seed(seed, t), learn=False) for t in range(trials)]
+    return recorder.trials, records
 
 
 def save_frames(trials: list[list[np.ndarray]], path: str | Path, fps: int = 10) -> Path:
