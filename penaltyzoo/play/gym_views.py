@@ -3,7 +3,8 @@
 ``penaltyzoo/Keeper-v0``: the keeper against a fixed kicker (by spec, default the thesis's
 ``spread`` kicker); one step is one cycle.  ``penaltyzoo/Kicker-v0``: the kicker against a fixed
 keeper (default ``oracle``); one step is one shot, played out to the end.  Both take every
-keyword argument of :class:`penaltyzoo.envs.aec.raw_env`.
+keyword argument of :class:`penaltyzoo.envs.aec.raw_env`.  Both play the AEC game through the
+trial loop (:class:`penaltyzoo.play.loop.Trial`), stepped one call at a time from outside.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import numpy as np
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.play.agent import build_agent
+from penaltyzoo.play.loop import Step, Trial, play_keeper
 
 
 class _View(gym.Env):
@@ -24,6 +26,7 @@ class _View(gym.Env):
 
     def __init__(self, render_mode: str | None = None, **env_kwargs: Any) -> None:
         self.game = raw_env(render_mode=render_mode, **env_kwargs)
+        self.trial = Trial(self.game)
         self.render_mode = render_mode
         self.last_record: dict | None = None
 
@@ -35,6 +38,11 @@ class _View(gym.Env):
 
     def _opponent_seed(self, seed: int | None) -> int:
         return 0 if seed is None else derive_seed(int(seed), "opponent")
+
+    @staticmethod
+    def _result(step: Step) -> tuple[np.ndarray, float, bool, bool, dict]:
+        return (step.next_observation, float(step.reward), step.terminated, step.truncated,
+                dict(step.info))
 
 
 class KeeperEnv(_View):
@@ -53,20 +61,16 @@ class KeeperEnv(_View):
         if seed is not None:
             self.kicker = build_agent(self.kicker_spec[0], "kicker", self.game,
                                       self._opponent_seed(seed), **self.kicker_spec[1])
-        g = self.game
-        g.reset(seed=seed)
-        g.step(self.kicker.act(g.observe(KICKER), g.infos[KICKER]))
-        return g.observe(KEEPER), dict(g.infos[KEEPER])
+        shot_obs, info = self.trial.reset(seed)
+        obs, info = self.trial.kick(self.kicker.act(shot_obs, info))
+        return obs, dict(info)
 
     def step(self, action):
-        g = self.game
-        g.step(action)
-        terminated, truncated = g.terminations[KEEPER], g.truncations[KEEPER]
-        info = dict(g.infos[KEEPER])
-        if terminated or truncated:
-            self.last_record = info["record"]
+        step = self.trial.keeper_step(action)
+        if step.done:
+            self.last_record = self.trial.record
             self.kicker.end_trial(self.last_record)
-        return g.observe(KEEPER), float(g.rewards[KEEPER]), terminated, truncated, info
+        return self._result(step)
 
 
 class KickerEnv(_View):
@@ -87,20 +91,17 @@ class KickerEnv(_View):
             self.keeper = build_agent(self.keeper_spec[0], "keeper", self.game,
                                       self._opponent_seed(seed), **self.keeper_spec[1])
             self.keeper.train(False)
-        self.game.reset(seed=seed)
-        return self.game.observe(KICKER), dict(self.game.infos[KICKER])
+        obs, info = self.trial.reset(seed)
+        return obs, dict(info)
 
     def step(self, action):
-        g = self.game
         if isinstance(self.action_space, gym.spaces.Box):
             action = np.asarray(action, dtype=np.float32)
-        g.step(action)
-        while not (g.terminations[KEEPER] or g.truncations[KEEPER]):
-            g.step(self.keeper.act(g.observe(KEEPER), g.infos[KEEPER]))
-        self.last_record = g.infos[KICKER]["record"]
+        obs, info = self.trial.kick(action)
+        play_keeper(self.trial, self.keeper, obs, info)
+        self.last_record = self.trial.record
         self.keeper.end_trial(self.last_record)
-        return (g.observe(KICKER), float(g._cumulative_rewards[KICKER]),
-                g.terminations[KICKER], g.truncations[KICKER], dict(g.infos[KICKER]))
+        return self._result(self.trial.kicker_result())
 
 
 def _register() -> None:
