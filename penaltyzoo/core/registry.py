@@ -33,7 +33,7 @@ class Registry(Generic[T]):
         self.kind = kind
         self.listing = listing          # how the error introduces the valid names
         self.group = group
-        self._builtins: dict[str, T] = dict(builtins or {})
+        self._builtins: Mapping[str, T] = builtins if builtins is not None else {}
         self._registered: dict[str, T] = {}
         self._check = check
         self.allow_module_path = allow_module_path
@@ -57,8 +57,10 @@ class Registry(Generic[T]):
         return {ep.name: ep for ep in entry_points(group=self.group)}
 
     def names(self) -> list[str]:
-        """Every name this registry answers to, sorted."""
-        return sorted(set(self._registered) | set(self._builtins) | set(self._entry_points()))
+        """Every name this registry answers to: the built-in ones in their order, then the
+        registered and the plug-ins' names, sorted."""
+        others = (set(self._registered) | set(self._entry_points())) - set(self._builtins)
+        return [*self._builtins, *sorted(others)]
 
     def __contains__(self, name: object) -> bool:
         return isinstance(name, str) and name in self.names()

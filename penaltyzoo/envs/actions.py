@@ -17,6 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from penaltyzoo.core.registry import Registry
+
 DASH, SHOT, CATCH = "dash", "shot", "catch"
 
 
@@ -51,12 +53,23 @@ KEEPER_ACTION_SETS: dict[str, tuple[Action, ...]] = {
 }
 
 
+def _an_action_set(name: str, obj: object) -> tuple[Action, ...]:
+    actions = tuple(obj) if isinstance(obj, (tuple, list)) else None
+    if not actions or not all(isinstance(a, Action) and a.kind in (DASH, CATCH)
+                              for a in actions):
+        raise ValueError(f"keeper_actions {name!r} must be a non-empty sequence of "
+                         f"Action('dash' | 'catch', power, angle), got {obj!r}")
+    return actions
+
+
+# keeper action sets by name: built in, registered, plug-ins' (group penaltyzoo.action_sets)
+ACTION_SET_REGISTRY: Registry[tuple[Action, ...]] = Registry(
+    "keeper_actions", "penaltyzoo.action_sets", KEEPER_ACTION_SETS, _an_action_set)
+
+
 def keeper_action_set(name: str, stay: bool = False) -> tuple[Action, ...]:
-    if name not in KEEPER_ACTION_SETS:
-        raise ValueError(
-            f"unknown keeper_actions {name!r}; valid: {', '.join(KEEPER_ACTION_SETS)}"
-        )
-    actions = KEEPER_ACTION_SETS[name]
+    """The keeper action set ``name``, with a stay (no dash) added if ``stay``."""
+    actions = ACTION_SET_REGISTRY.get(name)
     if stay and STAY not in actions:
         actions = actions + (STAY,)
     return actions

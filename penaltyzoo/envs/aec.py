@@ -37,7 +37,7 @@ from penaltyzoo.envs.actions import (
 )
 from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
 from penaltyzoo.envs.render import Renderer
-from penaltyzoo.envs.rewards import KeeperReward
+from penaltyzoo.envs.rewards import make_keeper_reward
 from penaltyzoo.envs.roles import RoleDescription, check_role
 from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import Preset, make_preset
@@ -69,6 +69,39 @@ def _discrete_index(action: Any, n: int, what: str, where: str) -> int:
     if not valid or not 0 <= index < n:
         raise ValueError(f"{what} must be an integer in [0, {n}) ({where}), got {action!r}")
     return index
+
+
+def _check_options(run_up_cycles: Any, max_cycles: Any, max_shot_angle: Any,
+                   shaping_scale: Any, render_mode: Any, kicker_actions: Any,
+                   render_modes: Sequence[str]) -> None:
+    """The scalar options' checks, each error naming its option."""
+    _check_number("run_up_cycles", run_up_cycles, 0, integer=True)
+    _check_number("max_cycles", max_cycles, 1, integer=True)
+    _check_number("max_shot_angle", max_shot_angle, 0)
+    _check_number("shaping_scale", shaping_scale)
+    if not 0 < max_shot_angle < 90:
+        raise ValueError(f"max_shot_angle must be in (0, 90) degrees, got {max_shot_angle}")
+    if render_mode is not None and render_mode not in render_modes:
+        raise ValueError(f"render_mode must be None or one of {list(render_modes)}, "
+                         f"got {render_mode!r}")
+    if kicker_actions not in KICKER_ACTION_SETS:
+        raise ValueError(f"unknown kicker_actions {kicker_actions!r}; "
+                         f"valid: {', '.join(KICKER_ACTION_SETS)}")
+
+
+def _kicker_actions(p: Preset, mode: str, aims: Any, powers: Sequence[float],
+                    aim_margin: float | None, max_shot_angle: float
+                    ) -> tuple[tuple[Action, ...], spaces.Space]:
+    """The kicker's action table and space: ``box`` (any [angle, power], no table) or ``aim``
+    (``aims`` points across the goal x ``powers``)."""
+    if mode == "box":
+        return (), spaces.Box(np.array([-max_shot_angle, 0.0], np.float32),
+                              np.array([max_shot_angle, p.max_power], np.float32),
+                              dtype=np.float32)
+    _check_number("kicker_aims", aims, 1, integer=True)
+    margin = p.ball_radius + p.post_radius if aim_margin is None else float(aim_margin)
+    table = aim_points(int(aims), list(powers), p.half_goal, margin, p.penalty_distance)
+    return table, spaces.Discrete(len(table))
 
 
 class raw_env(AECEnv):
@@ -119,21 +152,9 @@ class raw_env(AECEnv):
     ) -> None:
         super().__init__()
         self.preset = make_preset(preset, preset_overrides)
+        _check_options(run_up_cycles, max_cycles, max_shot_angle, shaping_scale, render_mode,
+                       kicker_actions, self.metadata["render_modes"])
         p = self.preset
-        _check_number("run_up_cycles", run_up_cycles, 0, integer=True)
-        _check_number("max_cycles", max_cycles, 1, integer=True)
-        _check_number("max_shot_angle", max_shot_angle, 0)
-        _check_number("shaping_scale", shaping_scale)
-        if not 0 < max_shot_angle < 90:
-            raise ValueError(f"max_shot_angle must be in (0, 90) degrees, got {max_shot_angle}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                f"got {render_mode!r}")
-        if kicker_actions not in KICKER_ACTION_SETS:
-            raise ValueError(
-                f"unknown kicker_actions {kicker_actions!r}; "
-                f"valid: {', '.join(KICKER_ACTION_SETS)}")
         self.centre_half_width = (p.goal_width / 6 if centre_half_width is None
                                   else float(centre_half_width))
         _check_number("centre_half_width", self.centre_half_width, 0)
@@ -146,24 +167,14 @@ class raw_env(AECEnv):
             keeper_observation, p, **dict(observation_options or {}))
         self.kicker_obs = KickerObservation(p, self.run_up_cycles)
         self.keeper_action_table = keeper_action_set(keeper_actions, keeper_stay)
-        self.reward_fn = KeeperReward(keeper_reward, outcome_rewards, shaping_scale)
+        self.reward_fn = make_keeper_reward(keeper_reward, outcome_rewards, shaping_scale)
         self.kicker_rewards = {"goal": 1.0, "other": -1.0, **dict(kicker_rewards or {})}
         if set(self.kicker_rewards) - {"goal", "other"}:
             raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
-
         self.kicker_mode = kicker_actions
-        if kicker_actions == "box":
-            self.kicker_action_table: tuple[Action, ...] = ()
-            kicker_space: spaces.Space = spaces.Box(
-                np.array([-max_shot_angle, 0.0], np.float32),
-                np.array([max_shot_angle, p.max_power], np.float32), dtype=np.float32)
-        else:
-            _check_number("kicker_aims", kicker_aims, 1, integer=True)
-            margin = p.ball_radius + p.post_radius if kicker_aim_margin is None else float(
-                kicker_aim_margin)
-            self.kicker_action_table = aim_points(int(kicker_aims), list(kicker_powers),
-                                                  p.half_goal, margin, p.penalty_distance)
-            kicker_space = spaces.Discrete(len(self.kicker_action_table))
+        self.kicker_action_table, kicker_space = _kicker_actions(
+            p, kicker_actions, kicker_aims, kicker_powers, kicker_aim_margin, max_shot_angle)
+        # the env's options as given (the record of what was played; configs compare them)
         self.config = {
             "preset": p.name, "preset_overrides": dict(preset_overrides or {}),
             "noise": noise if isinstance(noise, bool) else dict(noise),
@@ -177,7 +188,6 @@ class raw_env(AECEnv):
             "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
             "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
         }
-
         self.possible_agents = [KICKER, KEEPER]
         self.observation_spaces = {KICKER: self.kicker_obs.space,
                                    KEEPER: self.keeper_obs.space}

@@ -16,6 +16,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from gymnasium import spaces
 
+from penaltyzoo.core.registry import Registry
 from penaltyzoo.sim.presets import Preset
 from penaltyzoo.sim.state import SimState
 
@@ -197,11 +198,28 @@ class KickerObservation:
 KEEPER_OBSERVATIONS = {"thesis": ThesisObservation, "kinematic": KinematicObservation}
 
 
+def _a_factory(name: str, obj: object) -> type:
+    if not callable(obj):
+        raise ValueError(f"keeper_observation {name!r} is a {type(obj).__name__}, not an "
+                         "encoder class (called with the preset and observation_options)")
+    return obj  # type: ignore[return-value]
+
+
+# encoder classes by name: built in, registered, and plug-ins' (group penaltyzoo.observations)
+OBSERVATION_REGISTRY: Registry[type] = Registry(
+    "keeper_observation", "penaltyzoo.observations", KEEPER_OBSERVATIONS, _a_factory)
+
+
 def make_keeper_observation(name: str, preset: Preset, **options) -> ObservationEncoder:
-    if name not in KEEPER_OBSERVATIONS:
-        raise ValueError(
-            f"unknown keeper_observation {name!r}; valid: {', '.join(KEEPER_OBSERVATIONS)}")
+    """The encoder ``name`` for ``preset``, checked against the :class:`ObservationEncoder`
+    contract."""
+    factory = OBSERVATION_REGISTRY.get(name)
     try:
-        return KEEPER_OBSERVATIONS[name](preset, **options)
+        encoder = factory(preset, **options)
     except TypeError as err:
         raise ValueError(f"keeper_observation {name!r}: bad observation_options: {err}") from err
+    if not isinstance(encoder, ObservationEncoder) or not isinstance(encoder.space, spaces.Box):
+        raise ValueError(f"keeper_observation {name!r} made a {type(encoder).__name__}, which "
+                         "does not keep the ObservationEncoder contract (name, a Box space, "
+                         "encode(state), mirror: a SignedPermutation or None)")
+    return encoder

@@ -33,6 +33,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from penaltyzoo.core.registry import Registry
+
 SCENARIOS: dict[str, dict[str, Any]] = {
     "contested": {
         "preset": "contested",
@@ -45,8 +47,19 @@ SCENARIOS: dict[str, dict[str, Any]] = {
 }
 
 
+def _a_scenario(name: str, obj: object) -> dict[str, Any]:
+    if not isinstance(obj, Mapping):
+        raise ValueError(f"scenario {name!r} is a {type(obj).__name__}, not a mapping of env "
+                         "keyword arguments")
+    return dict(obj)
+
+
+# scenarios by name: built in, registered, and plug-ins' (group penaltyzoo.scenarios)
+SCENARIO_REGISTRY: Registry[dict[str, Any]] = Registry("scenario", "penaltyzoo.scenarios",
+                                                       SCENARIOS, _a_scenario,
+                                                       listing="valid scenarios")
+
+
 def scenario_env(name: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The env keyword arguments of scenario ``name``, with ``overrides`` on top."""
-    if name not in SCENARIOS:
-        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(SCENARIOS)}")
-    return {**SCENARIOS[name], **dict(overrides or {})}
+    return {**SCENARIO_REGISTRY.get(name), **dict(overrides or {})}

@@ -20,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from penaltyzoo.core.toml import read_toml
 from penaltyzoo.envs.aec import raw_env
-from penaltyzoo.envs.scenarios import SCENARIOS, scenario_env
+from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, scenario_env
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import AgentSpec, check_env_keys, format_validation_errors
 
@@ -165,8 +165,8 @@ class LeagueConfig(_Strict):
     @field_validator("scenario")
     @classmethod
     def _scenario(cls, value: str | None) -> str | None:
-        if value is not None and value not in SCENARIOS:
-            raise ValueError(f"unknown scenario {value!r}; valid: {', '.join(SCENARIOS)}")
+        if value is not None:
+            SCENARIO_REGISTRY.get(value)        # a ValueError naming the valid scenarios
         return value
 
     @model_validator(mode="after")

@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pymunk
 
 from penaltyzoo.core.sides import side_of
 from penaltyzoo.sim import catch, kick, referee
+from penaltyzoo.sim.noise import Noise, Uniforms
 from penaltyzoo.sim.presets import Preset
 from penaltyzoo.sim.state import SimState
 
@@ -38,69 +38,6 @@ _MOVERS = 0b10
 # Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level
 # ``__setattr__`` that pymunk's bodies route every attribute assignment through
 _set_velocity = pymunk.Body.velocity.fset
-
-
-@dataclass(frozen=True)
-class Noise:
-    """Which of rcssserver's noise sources are on."""
-
-    ball: bool = True
-    kick: bool = True
-    keeper: bool = True
-
-    @classmethod
-    def of(cls, value: bool | Noise | dict) -> Noise:
-        if isinstance(value, Noise):
-            return value
-        if isinstance(value, bool):
-            return cls(value, value, value)
-        if isinstance(value, dict):
-            unknown = set(value) - {"ball", "kick", "keeper"}
-            if unknown:
-                raise ValueError(
-                    f"noise: unknown source(s) {sorted(unknown)}; valid: ball, kick, keeper"
-                )
-            return cls(**{k: bool(v) for k, v in value.items()})
-        raise ValueError(f"noise must be a bool or a dict of ball/kick/keeper, got {value!r}")
-
-    @property
-    def off(self) -> bool:
-        return not (self.ball or self.kick or self.keeper)
-
-
-class _Uniforms:
-    """U(0, 1) draws taken from a generator in blocks: one numpy call per block, not per draw.
-
-    The sequence is a pure function of the generator's state, so a seeded reset replays it.
-    """
-
-    BLOCK = 512
-
-    def __init__(self, rng: np.random.Generator) -> None:
-        self.rng = rng
-        self.buffer: list[float] = []
-        self.i = 0
-
-    def __call__(self) -> float:
-        if self.i >= len(self.buffer):
-            self.buffer = self.rng.random(self.BLOCK).tolist()
-            self.i = 0
-        u = self.buffer[self.i]
-        self.i += 1
-        return u
-
-    def polar(self, max_length: float) -> tuple[float, float]:
-        """rcssserver's noise vector: length U(0, max_length), direction U(-pi, pi)."""
-        i = self.i
-        if i + 2 <= len(self.buffer):      # the usual case, without two calls of self()
-            u_length, u_angle = self.buffer[i], self.buffer[i + 1]
-            self.i = i + 2
-        else:
-            u_length = self()
-            u_angle = self()
-        length = u_length * max_length
-        angle = (2.0 * u_angle - 1.0) * math.pi
-        return length * math.cos(angle), length * math.sin(angle)
 
 
 def _first_contact(rx: float, ry: float, dx: float, dy: float, radius: float) -> float | None:
@@ -167,7 +104,7 @@ class Simulator:
     def reset(self, rng: np.random.Generator, keeper_y: float = 0.0) -> None:
         p = self.preset
         if rng is not self.rng or not hasattr(self, "uniform"):
-            self.uniform = _Uniforms(rng)
+            self.uniform = Uniforms(rng)
         self.rng = rng
         self.cycle = 0
         # positions are kept as floats and mirrored into the pymunk bodies, which are read once
@@ -433,26 +370,3 @@ class Simulator:
             "truncated": truncated,
             "preset": self.preset.name,
         }
-
-    # ------------------------------------------------------------------ geometry helpers
-    def predicted_crossing(self) -> tuple[float, float]:
-        """With noise off, where (y) and in how many cycles the ball meets the goal line."""
-        return predict_crossing(self.preset, self.bx, self.by, *self.ball_vel)
-
-
-def predict_crossing(preset: Preset, bx: float, by: float, vx: float, vy: float
-                     ) -> tuple[float, float]:
-    """(y, cycles) at which a ball at (bx, by) moving (vx, vy) m/cycle crosses x = 0.
-
-    Uses rcssserver's closed form: after n cycles the ball has moved v (1 - d^n)/(1 - d).
-    Returns (nan, inf) when it stops first or moves away from the goal.
-    """
-    if vx >= 0.0:
-        return math.nan, math.inf
-    d = preset.ball_decay
-    need = bx / -vx                     # (1 - d^n)/(1 - d) must reach this
-    frac = 1.0 - need * (1.0 - d)
-    if frac <= 0.0:
-        return math.nan, math.inf
-    n = math.log(frac) / math.log(d)
-    return by + vy * need, n

@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from penaltyzoo.core.registry import Registry
 from penaltyzoo.sim import kick
 from penaltyzoo.sim.referee import CAPTURE_RULES
 
@@ -252,6 +253,18 @@ CONTESTED = dataclasses.replace(HFO, name="contested")
 
 PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED)}
 
+
+def _a_preset(name: str, obj: object) -> Preset:
+    if not isinstance(obj, Preset):
+        raise ValueError(f"preset {name!r} is a {type(obj).__name__}, not a Preset")
+    validate_preset(obj)
+    return obj
+
+
+# the built-in presets, presets registered in-process, and plug-ins' (group penaltyzoo.presets)
+PRESET_REGISTRY: Registry[Preset] = Registry("preset", "penaltyzoo.presets", PRESETS, _a_preset,
+                                             listing="valid presets")
+
 # name -> the least value of an integer field
 _INT_FIELDS = {"ball_timeout_cycles": 1, "max_trial_cycles": 1, "catch_ban_cycles": 0}
 _CHOICE_FIELDS = {"capture_rule": CAPTURE_RULES}
@@ -265,20 +278,12 @@ _RANGES = {"kicker_bearing": (0.0, 180.0), "dash_angle_step": (0.0, 180.0),
            "max_catch_angle": (-180.0, 180.0)}
 
 
-def register_preset(preset: Preset) -> None:
-    """Make a preset available by name (a league's contested scenario registers one)."""
-    validate_preset(preset)
-    PRESETS[preset.name] = preset
-
-
 def make_preset(preset: str | Preset = "hfo", overrides: Mapping[str, Any] | None = None) -> Preset:
     """The named preset with ``overrides`` applied field by field, validated."""
     if isinstance(preset, Preset):
         base = preset
-    elif isinstance(preset, str) and preset in PRESETS:
-        base = PRESETS[preset]
     else:
-        raise ValueError(f"unknown preset {preset!r}; valid presets: {', '.join(PRESETS)}")
+        base = PRESET_REGISTRY.get(preset)
     if overrides:
         fields = {f.name for f in dataclasses.fields(Preset)} - {"name"}
         unknown = sorted(set(overrides) - fields)
