@@ -65,7 +65,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from agents import numpy_net
-from agents.numpy_net import FlatMLP
+from agents.numpy_net import FlatMLP, numpy_forward
 from agents.replay import ReplayBuffer
 from penaltyzoo.envs.observations import SignedPermutation
 from penaltyzoo.play.agent import AgentContext, BaseAgent
@@ -243,14 +243,6 @@ def mlp_forward(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
     for i in range(0, n - 2, 2):
         x = F.relu(F.linear(x, params[i], params[i + 1]))
     return F.linear(x, params[n - 2], params[n - 1])
-
-
-def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray) -> np.ndarray:
-    """The network's output for one observation (or a batch), in numpy: no torch call."""
-    for W, b in weights[:-1]:
-        x = np.maximum(x @ W + b, 0.0)
-    W, b = weights[-1]
-    return x @ W + b
 
 
 def _reflection_matrix(mirror: Any, dim: int) -> np.ndarray:
@@ -650,11 +642,9 @@ class DQNKeeper(BaseAgent):
         if n == 0:
             return {"dead_units": None}
         obs = self.replay.observations(min(sample, n))
-        dead = []
-        x = obs
-        for w, b in self._weights[:-1]:
-            x = np.maximum(x @ w + b, 0.0)
-            dead.append(float((x.max(axis=0) <= 0.0).mean()))
+        layers: list[np.ndarray] = []
+        numpy_forward(self._weights, obs, layers)
+        dead = [float((x.max(axis=0) <= 0.0).mean()) for x in layers[1:]]
         # a collapsed policy answers every state with the same action
         greedy = np.argmax(self._numpy_q(obs), axis=1)
         top_share = float(np.bincount(greedy, minlength=self.n_actions).max() / len(greedy))

@@ -22,6 +22,27 @@ import torch
 from torch import nn
 
 
+def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray,
+                  activations: list[np.ndarray] | None = None) -> np.ndarray:
+    """The MLP's output for one observation or a batch, in numpy: ``max(x @ W + b, 0)`` for
+    every hidden layer, then ``x @ W + b``; ``weights`` are the (W, b) pairs, W laid out (in, out).
+
+    Given a list, ``activations`` receives every layer's input, ``x`` first (the backward pass
+    and the dead-unit count need them).  The one numpy forward of the package: acting, TD
+    targets, updates and diagnostics all go through it, so they all compute the same floats.
+    """
+    if activations is not None:
+        activations.append(x)
+    for W, b in weights[:-1]:
+        x = x @ W
+        x += b                        # in place: x is this function's own array by now
+        np.maximum(x, 0.0, out=x)
+        if activations is not None:
+            activations.append(x)
+    W, b = weights[-1]
+    return x @ W + b
+
+
 class FlatMLP:
     """The linear layers of an ``nn.Sequential`` of Linear and ReLU modules, in one vector.
 
@@ -50,7 +71,7 @@ class FlatMLP:
                        for i in range(len(linears))]
         self.grad_layers = [(self.view(self.grad, 2 * i), self.view(self.grad, 2 * i + 1))
                             for i in range(len(linears))]
-        # (W.T, b) per layer: the (in, out) layout of dqn.numpy_forward, still views of theta
+        # (W.T, b) per layer: the (in, out) layout of numpy_forward, still views of theta
         self.weights = [(w.T, b) for w, b in self.layers]
 
     def view(self, flat: np.ndarray, i: int) -> np.ndarray:
@@ -59,14 +80,8 @@ class FlatMLP:
 
     def forward(self, x: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
         """The output of a batch and every layer's input (for :meth:`backward`)."""
-        inputs = [x]
-        for w, b in self.layers[:-1]:
-            x = x @ w.T
-            x += b
-            np.maximum(x, 0.0, out=x)
-            inputs.append(x)
-        w, b = self.layers[-1]
-        return x @ w.T + b, inputs
+        inputs: list[np.ndarray] = []
+        return numpy_forward(self.weights, x, inputs), inputs
 
     def backward(self, inputs: list[np.ndarray], grad_out: np.ndarray) -> np.ndarray:
         """``grad`` filled with d loss / d theta, given d loss / d output of the batch."""
