@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 import torch
 
-from agents.dqn import DQNConfig, DQNKeeper, numpy_forward
-from agents.replay import ReplayBuffer
+from agents.dqn import DQNConfig, DQNKeeper, ReplayBuffer, numpy_forward
+from agents.dqn.backends import NumpyBackend, TorchBackend
 from penaltyzoo.envs.observations import SignedPermutation
 from penaltyzoo.play.agent import Agent, AgentContext
 
@@ -164,7 +164,7 @@ def assert_same_state(a: DQNKeeper, b: DQNKeeper) -> None:
     assert (len(a.replay), a.replay.pos) == (len(b.replay), b.replay.pos)
     for name in ("obs", "actions", "rewards", "next_obs", "terminated", "discounts"):
         assert np.array_equal(getattr(a.replay, name), getattr(b.replay, name)), name
-    for wa, wb in zip(a._weights, b._weights, strict=True):
+    for wa, wb in zip(a.online.weights, b.online.weights, strict=True):
         assert np.array_equal(wa[0], wb[0]) and np.array_equal(wa[1], wb[1])
 
 
@@ -265,13 +265,15 @@ def test_numpy_forward_equals_torch_forward():
     with torch.no_grad():
         expected = keeper.q_network(torch.from_numpy(x)).numpy()
     # float32 sums in another order: equal to float32 precision
-    np.testing.assert_allclose(numpy_forward(keeper._weights, x), expected, rtol=1e-5, atol=1e-5)
+    np.testing.assert_allclose(numpy_forward(keeper.online.weights, x), expected, rtol=1e-5,
+                               atol=1e-5)
     for row, want in zip(x[:8], expected[:8], strict=True):
         np.testing.assert_allclose(keeper.q_values(row), want, rtol=1e-5, atol=1e-5)
     # The weights act() uses are the trained network's own (shared memory, not a copy).
     fresh = [(m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy())
              for m in keeper.q_network if isinstance(m, torch.nn.Linear)]
-    assert all(np.array_equal(a[0], b[0]) for a, b in zip(fresh, keeper._weights, strict=True))
+    assert all(np.array_equal(a[0], b[0])
+               for a, b in zip(fresh, keeper.online.weights, strict=True))
 
 
 # --------------------------------------------------------------------------- TD targets
@@ -730,7 +732,8 @@ def _filled_pair(**kw) -> tuple[DQNKeeper, DQNKeeper]:
 ])
 def test_numpy_updates_equal_torch_autograd_updates(kw):
     fast, slow = _filled_pair(batch_size=16, tau=0.05, **kw)
-    assert fast._numpy_optimizer is not None and slow._numpy_optimizer is None
+    assert isinstance(fast.learner.backend, NumpyBackend)
+    assert isinstance(slow.learner.backend, TorchBackend)
     for _ in range(30):
         fast._update()
         slow._update()
@@ -748,7 +751,8 @@ def test_numpy_updates_equal_torch_autograd_updates(kw):
     x = torch.rand(4, OBS_DIM)
     with torch.no_grad():
         np.testing.assert_allclose(fast.q_network(x).numpy(),
-                                   numpy_forward(fast._weights, x.numpy()), rtol=1e-5, atol=1e-5)
+                                   numpy_forward(fast.online.weights, x.numpy()), rtol=1e-5,
+                                   atol=1e-5)
 
 
 def test_a_numpy_checkpoint_resumes_on_either_backend(tmp_path):

@@ -1,0 +1,162 @@
+"""DQN checkpoints on disk: written atomically and durably, read back with every check named.
+
+A checkpoint is a dict of tensors and python primitives only (torch's ``weights_only`` loader
+reads it without running any code): the format tag and version, the config, the networks' and
+the optimiser's state dicts, the replay, the random generator's state and the counters.  It
+restores everything, so a resumed run continues bit-identically.  Every way a file can be unfit
+has its own check, and its error says which: a file that is not a DQN checkpoint (or is
+damaged) is *corrupt*; a sound checkpoint of a differently shaped keeper *does not fit*.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from agents.dqn.config import DQNConfig, is_int
+from penaltyzoo.play.agent import corrupt_checkpoint
+
+CHECKPOINT_FORMAT = "penaltyzoo-dqn"
+CHECKPOINT_VERSION = 1
+KEYS = ("format", "version", "config", "obs_dim", "n_actions", "q_network", "target_network",
+        "optimizer", "replay", "rng", "steps", "trials", "updates", "last_loss")
+WHAT = "penaltyzoo DQN checkpoint"
+
+# What a keeper must share with a checkpoint to load it: the networks' and optimiser's shapes
+# and the replay's arithmetic.  Every other option is the loading keeper's own.
+SHAPE = ("obs_dim", "n_actions", "hidden", "optimizer", "buffer_size", "n_step", "gamma",
+         "symmetric")
+
+
+def write_checkpoint(path: str | Path, checkpoint: dict[str, Any]) -> None:
+    """``checkpoint`` in ``path`` (its folder made if needed), atomically (tmp file +
+    os.replace)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(checkpoint, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+# --------------------------------------------------------------------------- reading
+
+
+def _not_a_dict(ckpt: Any) -> str | None:
+    return None if isinstance(ckpt, dict) else f"holds a {type(ckpt).__name__}, not a dict"
+
+
+def _wrong_format(ckpt: dict[str, Any]) -> str | None:
+    tag = ckpt.get("format")
+    return None if tag == CHECKPOINT_FORMAT else (
+        f"format tag {tag!r}, expected {CHECKPOINT_FORMAT!r}")
+
+
+def _missing_keys(ckpt: dict[str, Any]) -> str | None:
+    missing = [k for k in KEYS if k not in ckpt]
+    return f"missing {', '.join(missing)}" if missing else None
+
+
+def _wrong_version(ckpt: dict[str, Any]) -> str | None:
+    version = ckpt["version"]
+    return None if version == CHECKPOINT_VERSION else (
+        f"version {version!r}, this code reads {CHECKPOINT_VERSION}")
+
+
+def _config_not_a_dict(ckpt: dict[str, Any]) -> str | None:
+    return None if isinstance(ckpt["config"], dict) else "config is not a dict"
+
+
+# In this order: each check may rely on the ones before it.
+CHECKS: tuple[Callable[[Any], str | None], ...] = (
+    _not_a_dict, _wrong_format, _missing_keys, _wrong_version, _config_not_a_dict)
+
+
+def read_checkpoint(path: str | Path) -> dict[str, Any]:
+    """The checkpoint in ``path``: ``FileNotFoundError`` if there is none, the corrupt-checkpoint
+    ``ValueError`` naming the first check it fails (:data:`CHECKS`)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist")
+    try:
+        ckpt = torch.load(path, weights_only=True, map_location="cpu")
+    except Exception as err:
+        raise corrupt_checkpoint(
+            path, WHAT, f"cannot be read ({type(err).__name__}: {err})") from err
+    for check in CHECKS:
+        reason = check(ckpt)
+        if reason is not None:
+            raise corrupt_checkpoint(path, WHAT, reason)
+    return ckpt
+
+
+def keeper_shape(config: DQNConfig, obs_dim: int, n_actions: int) -> dict[str, Any]:
+    """A keeper's :data:`SHAPE`."""
+    return {"obs_dim": obs_dim, "n_actions": n_actions, "hidden": list(config.hidden),
+            "optimizer": config.optimizer, "buffer_size": config.buffer_size,
+            "n_step": config.n_step, "gamma": config.gamma, "symmetric": config.symmetric}
+
+
+def saved_shape(ckpt: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint's :data:`SHAPE` (a checkpoint from before ``symmetric`` existed has none:
+    it is a plain network)."""
+    saved = ckpt["config"]
+    shape = {"obs_dim": ckpt["obs_dim"], "n_actions": ckpt["n_actions"],
+             "symmetric": saved.get("symmetric", False)}
+    shape.update({k: saved.get(k) for k in SHAPE if k not in shape})
+    if isinstance(shape["hidden"], tuple):
+        shape["hidden"] = list(shape["hidden"])
+    return shape
+
+
+def require_fit(path: str | Path, ckpt: dict[str, Any], config: DQNConfig, obs_dim: int,
+                n_actions: int) -> None:
+    """``ValueError`` naming every part of :data:`SHAPE` where the checkpoint and the keeper
+    differ, with both values."""
+    mine, theirs = keeper_shape(config, obs_dim, n_actions), saved_shape(ckpt)
+    differ = [f"{k} {theirs[k]!r} (this keeper: {mine[k]!r})" for k in SHAPE
+              if theirs[k] != mine[k]]
+    if differ:
+        raise ValueError(f"checkpoint {path} does not fit this keeper: {'; '.join(differ)}")
+
+
+@contextlib.contextmanager
+def restoring(path: str | Path) -> Iterator[None]:
+    """Any error while the checkpoint's parts are loaded becomes the corrupt-checkpoint error."""
+    try:
+        yield
+    except Exception as err:
+        raise corrupt_checkpoint(path, WHAT, f"{type(err).__name__}: {err}") from err
+
+
+def checked_rng_state(state: Any) -> dict[str, Any]:
+    """A random generator's state, tried on a generator of its own first."""
+    probe = np.random.default_rng()
+    probe.bit_generator.state = state
+    return state
+
+
+def checked_counters(ckpt: dict[str, Any]) -> tuple[tuple[int, int, int], float | None]:
+    """``(steps, trials, updates)`` and ``last_loss``; ``ValueError`` if they are not counts
+    and a float or None."""
+    counters = [ckpt[k] for k in ("steps", "trials", "updates")]
+    if not all(is_int(c) and c >= 0 for c in counters):
+        raise ValueError(f"counters steps/trials/updates are {counters}")
+    last_loss = ckpt["last_loss"]
+    if last_loss is not None and not isinstance(last_loss, float):
+        raise ValueError(f"last_loss is {last_loss!r}")
+    steps, trials, updates = (int(c) for c in counters)
+    return (steps, trials, updates), last_loss

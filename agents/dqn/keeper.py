@@ -1,0 +1,322 @@
+"""The DQN keeper: set up from its context, acting epsilon-greedily, learning on a schedule, and
+saving and loading everything it is.
+
+Acting: uniformly random in warm-up, then epsilon-greedy with the published schedule
+``epsilon = 1 / (trials / 50 + 10)`` (or a linear one), greedy after ``train(False)``.  Greedy
+actions are remembered between two weight updates (the thesis's one-hot observation takes 25
+values and the weights change every 50 steps, so most are looked up, not computed).  Learning:
+every transition goes into the replay, and every ``train_every`` steps after warm-up the
+:class:`Learner` takes ``updates_per_train`` gradient steps.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+
+from agents.dqn.checkpoint import (
+    CHECKPOINT_FORMAT,
+    CHECKPOINT_VERSION,
+    checked_counters,
+    checked_rng_state,
+    read_checkpoint,
+    require_fit,
+    restoring,
+    write_checkpoint,
+)
+from agents.dqn.config import DQNConfig
+from agents.dqn.diagnostics import network_health, progress
+from agents.dqn.learner import Learner
+from agents.dqn.network import FlatMLP
+from agents.dqn.replay import ReplayBuffer
+from agents.dqn.symmetry import Reflection, context_mirrors
+from penaltyzoo.play.agent import AgentContext, BaseAgent
+
+GREEDY_CACHE_SIZE = 4096   # observations remembered between two weight updates
+
+
+def greedy_choice(q: np.ndarray, draw_ties: bool) -> int | tuple[int, ...]:
+    """The best action, or with ``draw_ties`` the tuple of exactly tied best ones if several.
+
+    A state that is its own reflection (the ball straight ahead in the thesis's centre bin)
+    gives a symmetric network exactly equal Q-values for each dash and its mirror image;
+    ``argmax`` would always take the lower index, the same side every time, and the keeper
+    would have a weak side after all.  Drawing among the tied actions keeps the policy
+    symmetric in distribution.  A plain network has no structural ties, and keeps argmax.
+    """
+    if not draw_ties:
+        return int(np.argmax(q))
+    best = np.flatnonzero(q == q.max())
+    return int(best[0]) if len(best) == 1 else tuple(int(b) for b in best)
+
+
+class DQNKeeper(BaseAgent):
+    """The thesis's DQN goalkeeper; keyword arguments are the fields of :class:`DQNConfig`."""
+
+    name = "dqn"
+    role = "keeper"
+
+    def __init__(self, config: DQNConfig | None = None, **kwargs: Any) -> None:
+        super().__init__()
+        DQNConfig.check_names(kwargs)
+        # Keyword arguments override the fields of a given config.
+        base = DQNConfig() if config is None else config
+        self.config = dataclasses.replace(base, **kwargs)
+        self.obs_dim = 0
+        self.n_actions = 0
+        self.steps = 0        # learn() calls while training
+        self.trials = 0       # finished training trials (drive epsilon)
+        self.updates = 0      # gradient steps
+        self.last_loss: float | None = None
+        self.learner: Learner | None = None
+        self.replay: ReplayBuffer | None = None
+        self._greedy_cache: dict[bytes, int | tuple[int, ...]] = {}
+
+    # ------------------------------------------------------------------ setup
+
+    def setup(self, context: AgentContext) -> None:
+        """Build the networks, optimiser and replay for the context's spaces; reset counters."""
+        cfg = self.config
+        if not isinstance(context.action_space, gym.spaces.Discrete):
+            raise ValueError(
+                "the DQN keeper needs a discrete keeper action set, got action space "
+                f"{context.action_space}"
+            )
+        if not isinstance(context.observation_space, gym.spaces.Box):
+            raise ValueError(
+                f"the DQN keeper needs a Box observation space, got {context.observation_space}"
+            )
+        n_actions = int(context.action_space.n)
+        mirror_obs, mirror_act = context_mirrors(context, cfg, n_actions)
+        super().setup(context)  # self.context, self.rng = default_rng(context.seed)
+        # A network this small gains nothing from intra-op threads and loses up to 15x to their
+        # contention when another process (a parallel experiment's worker) holds the other core.
+        if torch.get_num_threads() > 1:
+            torch.set_num_threads(1)
+        self.obs_dim = int(gym.spaces.flatdim(context.observation_space))
+        self.n_actions = n_actions
+        # The reflections the equivariant network averages over (None: a plain MLP).
+        reflection = (Reflection(mirror_obs, mirror_act, self.obs_dim) if cfg.symmetric
+                      else None)
+        learner = Learner.fresh(cfg, self.obs_dim, n_actions, context.seed, reflection)
+        replay = ReplayBuffer(
+            cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
+            mirror_observation=mirror_obs if cfg.mirror else None,
+            mirror_action=mirror_act if cfg.mirror else None,
+        )
+        self._attach(learner, replay)
+        self.steps = self.trials = self.updates = 0
+        self.last_loss = None
+
+    def _attach(self, learner: Learner, replay: ReplayBuffer) -> None:
+        self.learner, self.replay = learner, replay
+        self._forget_greedy_actions()
+
+    def _forget_greedy_actions(self) -> None:
+        """The weights changed: forget the greedy actions computed with the old ones."""
+        self._greedy_cache = {}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # the learner shares its modules' tensors with its vectors again as it is unpickled;
+        # the greedy actions are recomputed with them
+        self.__dict__.update(state)
+        self._forget_greedy_actions()
+
+    def _require_setup(self) -> None:
+        if self.learner is None:
+            raise RuntimeError("DQN keeper: setup() was not called")
+
+    # The learner's parts, for inspection (None before setup).
+
+    @property
+    def q_network(self) -> nn.Sequential | None:
+        return None if self.learner is None else self.learner.q_network
+
+    @property
+    def target_network(self) -> nn.Sequential | None:
+        return None if self.learner is None else self.learner.target_network
+
+    @property
+    def optimizer(self) -> torch.optim.Optimizer | None:
+        return None if self.learner is None else self.learner.optimizer
+
+    @property
+    def online(self) -> FlatMLP | None:
+        return None if self.learner is None else self.learner.online
+
+    @property
+    def target(self) -> FlatMLP | None:
+        return None if self.learner is None else self.learner.target
+
+    # ------------------------------------------------------------------ acting
+
+    @property
+    def epsilon(self) -> float:
+        """The probability of a random action now: 1 in warm-up, 0 when not training."""
+        cfg = self.config
+        if not self.training:
+            return 0.0
+        if self.steps < cfg.warmup_steps:
+            return 1.0
+        if cfg.epsilon_schedule == "published":
+            return 1.0 / (self.trials / cfg.epsilon_published_trials + cfg.epsilon_published_offset)
+        frac = min(1.0, self.trials / cfg.epsilon_decay_trials)
+        return cfg.epsilon_start + frac * (cfg.epsilon_end - cfg.epsilon_start)
+
+    def q_values(self, observation: np.ndarray) -> np.ndarray:
+        """Q(s, .) from the numpy copy of the Q-network."""
+        self._require_setup()
+        return self.learner.q(np.asarray(observation, dtype=np.float32).reshape(-1))
+
+    def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
+        """Epsilon-greedy while training (uniform in warm-up), greedy after ``train(False)``."""
+        if not self.n_actions:
+            self._require_setup()
+        if self.training and (
+            self.steps < self.config.warmup_steps or self.rng.random() < self.epsilon
+        ):
+            # = rng.integers(n), without its ~2 us of argument handling per call
+            return int(self.rng.random() * self.n_actions)
+        key = observation.tobytes() if isinstance(observation, np.ndarray) else None
+        cached = self._greedy_cache.get(key) if key is not None else None
+        if cached is None:
+            cached = greedy_choice(self.q_values(observation), self.config.symmetric)
+            if key is not None and len(self._greedy_cache) < GREEDY_CACHE_SIZE:
+                self._greedy_cache[key] = cached
+        if cached.__class__ is tuple:   # tied best actions: draw one each time
+            return cached[int(self.rng.random() * len(cached))]
+        return cached
+
+    # ------------------------------------------------------------------ learning
+
+    def learn(
+        self,
+        observation: np.ndarray,
+        action: int,
+        reward: float,
+        next_observation: np.ndarray,
+        terminated: bool,
+        truncated: bool,
+    ) -> None:
+        """Store the transition and, every ``train_every`` steps after warm-up, update."""
+        if not self.training:
+            return
+        self._require_setup()
+        action = int(action)
+        if not 0 <= action < self.n_actions:
+            raise ValueError(f"action {action} is not one of the {self.n_actions} keeper actions")
+        self.replay.add(observation, action, reward * self.config.reward_scale, next_observation,
+                        terminated, truncated)
+        self.steps += 1
+        cfg = self.config
+        if (
+            self.steps >= cfg.warmup_steps
+            and self.steps % cfg.train_every == 0
+            and len(self.replay) > 0
+        ):
+            for _ in range(cfg.updates_per_train):
+                self._update()
+            self._forget_greedy_actions()
+
+    def _update(self) -> None:
+        """One gradient step on a sampled batch, then the soft target update."""
+        self.last_loss = self.learner.update(self.replay)
+        self.updates += 1
+
+    def td_targets(
+        self,
+        rewards: np.ndarray,
+        next_obs: np.ndarray,
+        terminated: np.ndarray,
+        discounts: np.ndarray,
+    ) -> np.ndarray:
+        """The TD targets of a batch (as the updates compute them), for inspection and tests."""
+        self._require_setup()
+        return self.learner.td_targets(
+            np.asarray(rewards, np.float32),
+            np.asarray(next_obs, np.float32),
+            np.asarray(terminated, np.bool_),
+            np.asarray(discounts, np.float32),
+        )
+
+    def end_trial(self, record: Mapping[str, Any]) -> None:
+        """Count a finished training trial (epsilon decays with these)."""
+        if not self.training:
+            return
+        if self.replay is not None:
+            self.replay.flush()  # an n-step return never runs into the next trial
+        self.trials += 1
+
+    # ------------------------------------------------------------------ diagnostics
+
+    def stats(self) -> dict[str, Any]:
+        """Progress numbers for the runner's progress bar and logs."""
+        return progress(self.epsilon, self.steps, self.trials, self.updates, self.last_loss,
+                        self.replay)
+
+    def diagnostics(self, sample: int = 2000) -> dict[str, Any]:
+        """Dead ReLU units and a collapsed policy, measured on ``sample`` replay observations
+        (:func:`agents.dqn.diagnostics.network_health`)."""
+        self._require_setup()
+        return network_health(self.learner.weights, self.learner.reflection, self.replay,
+                              self.n_actions, sample)
+
+    # ------------------------------------------------------------------ checkpoints
+
+    def save(self, path: str | Path) -> None:
+        """Write everything needed to resume bit-identically, atomically and durably."""
+        self._require_setup()
+        learner = self.learner
+        write_checkpoint(path, {
+            "format": CHECKPOINT_FORMAT,
+            "version": CHECKPOINT_VERSION,
+            "config": self.config.to_dict(),
+            "obs_dim": self.obs_dim,
+            "n_actions": self.n_actions,
+            "q_network": learner.q_network.state_dict(),
+            "target_network": learner.target_network.state_dict(),
+            "optimizer": learner.optimizer.state_dict(),
+            "replay": self.replay.state_dict(),
+            "rng": self.rng.bit_generator.state,
+            "steps": self.steps,
+            "trials": self.trials,
+            "updates": self.updates,
+            "last_loss": self.last_loss,
+        })
+
+    def load(self, path: str | Path) -> None:
+        """Restore a :meth:`save` checkpoint into this set-up keeper.
+
+        ``FileNotFoundError`` if there is no file; ``ValueError`` if it is corrupt or not a DQN
+        checkpoint, or if its network (obs_dim, n_actions, hidden, symmetric), optimiser or
+        replay (buffer_size, n_step, gamma) differ from this keeper's.  Other options (lr,
+        epsilon...) are this keeper's own, so a run may resume with new ones.  Nothing changes
+        on error.
+        """
+        self._require_setup()
+        cfg = self.config
+        ckpt = read_checkpoint(path)
+        require_fit(path, ckpt, cfg, self.obs_dim, self.n_actions)
+        # Into fresh objects first, so that a bad checkpoint leaves this keeper untouched.
+        with restoring(path):
+            learner = Learner.restored(cfg, self.obs_dim, self.n_actions,
+                                       self.learner.reflection, ckpt)
+            replay = ReplayBuffer(
+                cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
+                mirror_observation=self.replay.mirror_observation,
+                mirror_action=self.replay.mirror_action,
+            )
+            replay.load_state_dict(ckpt["replay"])
+            rng_state = checked_rng_state(ckpt["rng"])
+            counters, last_loss = checked_counters(ckpt)
+        self._attach(learner, replay)
+        self.rng.bit_generator.state = rng_state  # in place: the replay shares this generator
+        self.steps, self.trials, self.updates = counters
+        self.last_loss = last_loss
