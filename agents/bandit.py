@@ -29,13 +29,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from penaltyzoo.play.agent import (
-    AgentContext,
-    BaseAgent,
-    atomic_write_text,
-    corrupt_checkpoint,
-    read_json_checkpoint,
-)
+from penaltyzoo.core.files import atomic_write_text
+from penaltyzoo.play.agent import AgentContext, BaseAgent, corrupt_checkpoint, read_json_checkpoint
 
 POLICIES = ("thompson", "ucb", "epsilon")
 FROZEN_POLICIES = ("greedy", "sample")
@@ -171,6 +166,7 @@ class BanditKicker(BaseAgent):
 
     # ------------------------------------------------------------------ checkpoints
     def save(self, path: str | Path) -> None:
+        """The tables, counters and random state as JSON, written atomically and durably."""
         payload = {"format": CHECKPOINT_FORMAT, "version": 1, "n_arms": self.n_arms,
                    "policy": self.policy, "trials": self.trials,
                    "tables": {k: v.tolist() for k, v in self.tables.items()},

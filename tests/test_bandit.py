@@ -3,6 +3,9 @@ and it keeps the agent protocol (frozen play, checkpoints, errors)."""
 
 from __future__ import annotations
 
+import os
+import stat
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -127,6 +130,15 @@ def test_checkpoint_round_trip_continues_identically(tmp_path):
     with pytest.raises(ValueError, match="corrupt"):
         (tmp_path / "bad.ckpt").write_text("{}")
         second.load(tmp_path / "bad.ckpt")
+
+
+def test_a_checkpoint_is_flushed_to_disk_file_and_folder(tmp_path, monkeypatch):
+    kicker = build_agent("bandit", "kicker", _contested(), 7)
+    synced, fsync = [], os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(os.fstat(fd).st_mode), fsync(fd)))
+    kicker.save(tmp_path / "k.ckpt")
+    assert any(stat.S_ISREG(m) for m in synced) and any(stat.S_ISDIR(m) for m in synced)
+    assert [p.name for p in tmp_path.iterdir()] == ["k.ckpt"]
 
 
 def test_errors_name_the_choices():

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import stat
 
 import gymnasium as gym
 import numpy as np
@@ -543,6 +544,15 @@ def test_load_errors(tmp_path):
         assert "corrupt" not in str(err.value)
     # Options that do not change the shape of the keeper may differ.
     make_keeper(lr=0.5, epsilon_schedule="linear").load(good)
+
+
+def test_a_checkpoint_is_flushed_to_disk_file_and_folder(tmp_path, monkeypatch):
+    keeper = make_keeper(warmup_steps=10, train_every=2)
+    synced, fsync = [], os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(os.fstat(fd).st_mode), fsync(fd)))
+    keeper.save(tmp_path / "new" / "k.pt")                    # the folder is made
+    assert any(stat.S_ISREG(m) for m in synced) and any(stat.S_ISDIR(m) for m in synced)
+    assert [p.name for p in (tmp_path / "new").iterdir()] == ["k.pt"]
 
 
 def test_an_interrupted_save_keeps_the_previous_checkpoint(tmp_path, monkeypatch):

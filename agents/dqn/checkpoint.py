@@ -11,8 +11,7 @@ damaged) is *corrupt*; a sound checkpoint of a differently shaped keeper *does n
 from __future__ import annotations
 
 import contextlib
-import os
-import tempfile
+import io
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -21,6 +20,7 @@ import numpy as np
 import torch
 
 from agents.dqn.config import DQNConfig, is_int
+from penaltyzoo.core.files import atomic_write_bytes
 from penaltyzoo.play.agent import corrupt_checkpoint
 
 CHECKPOINT_FORMAT = "penaltyzoo-dqn"
@@ -36,20 +36,13 @@ SHAPE = ("obs_dim", "n_actions", "hidden", "optimizer", "buffer_size", "n_step",
 
 
 def write_checkpoint(path: str | Path, checkpoint: dict[str, Any]) -> None:
-    """``checkpoint`` in ``path`` (its folder made if needed), atomically (tmp file +
-    os.replace)."""
+    """``checkpoint`` in ``path`` (its folder made if needed), atomically and durably: a crash
+    at any moment leaves the previous checkpoint or this one, never a torn file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(checkpoint, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buffer = io.BytesIO()
+    torch.save(checkpoint, buffer)   # serialised whole first: a failure here writes nothing
+    atomic_write_bytes(path, buffer.getvalue())
 
 
 # --------------------------------------------------------------------------- reading
