@@ -81,9 +81,7 @@ def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray,
     if activations is not None:
         activations.append(x)
     for W, b in weights[:-1]:
-        x = x @ W
-        x += b                        # in place: x is this function's own array by now
-        np.maximum(x, 0.0, out=x)
+        x = np.maximum(x @ W + b, 0.0)
         if activations is not None:
             activations.append(x)
     W, b = weights[-1]
