@@ -17,7 +17,6 @@ Every trial ends with the flat trial record in ``infos[agent]["record"]``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -29,11 +28,15 @@ from pettingzoo.utils import wrappers
 
 from penaltyzoo.envs.actions import (
     CATCH,
-    KICKER_ACTION_SETS,
-    Action,
-    aim_points,
     keeper_action_set,
     mirror_permutation,
+)
+from penaltyzoo.envs.inputs import (
+    box_shot,
+    check_number,
+    check_options,
+    discrete_index,
+    kicker_actions_of,
 )
 from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
 from penaltyzoo.envs.render import Renderer
@@ -44,64 +47,6 @@ from penaltyzoo.sim.presets import Preset, make_preset
 
 KICKER, KEEPER = "kicker_0", "keeper_0"
 _PLAIN_INTS = (int, np.int64)
-
-
-def _check_number(name: str, value: Any, minimum: float | None = None,
-                  integer: bool = False) -> None:
-    ok = isinstance(value, (int, np.integer) if integer else (int, float, np.number)) and not (
-        isinstance(value, bool))
-    if not ok or (not integer and not math.isfinite(value)):
-        kind = "an integer" if integer else "a finite number"
-        raise ValueError(f"{name} must be {kind}, got {value!r}")
-    if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be at least {minimum}, got {value!r}")
-
-
-def _discrete_index(action: Any, n: int, what: str, where: str) -> int:
-    """An action of a Discrete(n) set as an int, or a ValueError that names the valid range."""
-    try:
-        # float("2") == int("2"): a string is refused by type, not parsed
-        valid = (not isinstance(action, (bool, np.bool_, str, bytes))
-                 and float(action) == int(action))
-        index = int(action)
-    except (TypeError, ValueError, OverflowError):
-        valid = False
-    if not valid or not 0 <= index < n:
-        raise ValueError(f"{what} must be an integer in [0, {n}) ({where}), got {action!r}")
-    return index
-
-
-def _check_options(run_up_cycles: Any, max_cycles: Any, max_shot_angle: Any,
-                   shaping_scale: Any, render_mode: Any, kicker_actions: Any,
-                   render_modes: Sequence[str]) -> None:
-    """The scalar options' checks, each error naming its option."""
-    _check_number("run_up_cycles", run_up_cycles, 0, integer=True)
-    _check_number("max_cycles", max_cycles, 1, integer=True)
-    _check_number("max_shot_angle", max_shot_angle, 0)
-    _check_number("shaping_scale", shaping_scale)
-    if not 0 < max_shot_angle < 90:
-        raise ValueError(f"max_shot_angle must be in (0, 90) degrees, got {max_shot_angle}")
-    if render_mode is not None and render_mode not in render_modes:
-        raise ValueError(f"render_mode must be None or one of {list(render_modes)}, "
-                         f"got {render_mode!r}")
-    if kicker_actions not in KICKER_ACTION_SETS:
-        raise ValueError(f"unknown kicker_actions {kicker_actions!r}; "
-                         f"valid: {', '.join(KICKER_ACTION_SETS)}")
-
-
-def _kicker_actions(p: Preset, mode: str, aims: Any, powers: Sequence[float],
-                    aim_margin: float | None, max_shot_angle: float
-                    ) -> tuple[tuple[Action, ...], spaces.Space]:
-    """The kicker's action table and space: ``box`` (any [angle, power], no table) or ``aim``
-    (``aims`` points across the goal x ``powers``)."""
-    if mode == "box":
-        return (), spaces.Box(np.array([-max_shot_angle, 0.0], np.float32),
-                              np.array([max_shot_angle, p.max_power], np.float32),
-                              dtype=np.float32)
-    _check_number("kicker_aims", aims, 1, integer=True)
-    margin = p.ball_radius + p.post_radius if aim_margin is None else float(aim_margin)
-    table = aim_points(int(aims), list(powers), p.half_goal, margin, p.penalty_distance)
-    return table, spaces.Discrete(len(table))
 
 
 class raw_env(AECEnv):
@@ -129,35 +74,30 @@ class raw_env(AECEnv):
 
     def __init__(
         self,
-        preset: str | Preset = "hfo",
-        preset_overrides: Mapping[str, Any] | None = None,
+        # the physics
+        preset: str | Preset = "hfo", preset_overrides: Mapping[str, Any] | None = None,
         noise: bool | Mapping[str, bool] = True,
-        keeper_observation: str = "thesis",
-        observation_options: Mapping[str, Any] | None = None,
-        keeper_actions: str = "thesis6",
-        keeper_stay: bool = False,
-        keeper_reward: str = "sparse",
-        outcome_rewards: Mapping[str, float] | None = None,
+        # the keeper: what it sees, what it may do, what it is paid
+        keeper_observation: str = "thesis", observation_options: Mapping[str, Any] | None = None,
+        keeper_actions: str = "thesis6", keeper_stay: bool = False,
+        keeper_reward: str = "sparse", outcome_rewards: Mapping[str, float] | None = None,
         shaping_scale: float = 100.0,
-        kicker_actions: str = "box",
-        kicker_aims: int = 9,
-        kicker_powers: Sequence[float] = (40.0,),
-        kicker_aim_margin: float | None = None,
-        kicker_rewards: Mapping[str, float] | None = None,
-        max_shot_angle: float = 60.0,
-        run_up_cycles: int = 0,
-        max_cycles: int = 200,
-        centre_half_width: float | None = None,
+        # the kicker
+        kicker_actions: str = "box", kicker_aims: int = 9,
+        kicker_powers: Sequence[float] = (40.0,), kicker_aim_margin: float | None = None,
+        kicker_rewards: Mapping[str, float] | None = None, max_shot_angle: float = 60.0,
+        # the trial
+        run_up_cycles: int = 0, max_cycles: int = 200, centre_half_width: float | None = None,
         render_mode: str | None = None,
     ) -> None:
         super().__init__()
         self.preset = make_preset(preset, preset_overrides)
-        _check_options(run_up_cycles, max_cycles, max_shot_angle, shaping_scale, render_mode,
+        check_options(run_up_cycles, max_cycles, max_shot_angle, shaping_scale, render_mode,
                        kicker_actions, self.metadata["render_modes"])
         p = self.preset
         self.centre_half_width = (p.goal_width / 6 if centre_half_width is None
                                   else float(centre_half_width))
-        _check_number("centre_half_width", self.centre_half_width, 0)
+        check_number("centre_half_width", self.centre_half_width, 0)
         self.run_up_cycles = int(run_up_cycles)
         self.max_cycles = int(max_cycles)
         self.render_mode = render_mode
@@ -172,7 +112,7 @@ class raw_env(AECEnv):
         if set(self.kicker_rewards) - {"goal", "other"}:
             raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
         self.kicker_mode = kicker_actions
-        self.kicker_action_table, kicker_space = _kicker_actions(
+        self.kicker_action_table, kicker_space = kicker_actions_of(
             p, kicker_actions, kicker_aims, kicker_powers, kicker_aim_margin, max_shot_angle)
         # the env's options as given (the record of what was played; configs compare them)
         self.config = {
@@ -188,15 +128,18 @@ class raw_env(AECEnv):
             "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
             "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
         }
+        self._set_spaces(kicker_space)
+        self._renderer = None
+        self.np_random, _ = seeding.np_random(None)
+        self.agents: list[str] = []
+
+    def _set_spaces(self, kicker_space: spaces.Space) -> None:
         self.possible_agents = [KICKER, KEEPER]
         self.observation_spaces = {KICKER: self.kicker_obs.space,
                                    KEEPER: self.keeper_obs.space}
         self.action_spaces = {KICKER: kicker_space,
                               KEEPER: spaces.Discrete(len(self.keeper_action_table))}
         self.keeper_mirror_action = mirror_permutation(self.keeper_action_table)
-        self._renderer = None
-        self.np_random, _ = seeding.np_random(None)
-        self.agents: list[str] = []
 
     # PettingZoo asks for the same space object on every call: these read fixed dicts
     def observation_space(self, agent: str) -> spaces.Space:
@@ -308,30 +251,17 @@ class raw_env(AECEnv):
         n = len(self.keeper_action_table)
         if type(action) in _PLAIN_INTS and 0 <= action < n:      # the usual case, quickly
             return int(action)
-        return _discrete_index(action, n, "keeper action",
-                               f"keeper_actions {self.config['keeper_actions']!r}")
+        return discrete_index(action, n, "keeper action",
+                              f"keeper_actions {self.config['keeper_actions']!r}")
 
     def _kick(self, action: Any) -> None:
         if self.kicker_mode == "aim":
-            index = _discrete_index(action, len(self.kicker_action_table), "kicker action",
-                                    "kicker_actions 'aim'")
+            index = discrete_index(action, len(self.kicker_action_table), "kicker action",
+                                   "kicker_actions 'aim'")
             shot = self.kicker_action_table[index]
             angle, power = shot.angle, shot.power
         else:
-            space = self.action_spaces[KICKER]
-            try:
-                arr = np.asarray(action, dtype=np.float64)
-            except (TypeError, ValueError):
-                arr = None
-            if arr is None or arr.shape != (2,) or not np.all(np.isfinite(arr)):
-                raise ValueError(
-                    "kicker action must be a finite array [angle_deg, power] of shape (2,), "
-                    f"got {action!r}")
-            if np.any(arr < space.low - 1e-6) or np.any(arr > space.high + 1e-6):
-                raise ValueError(
-                    f"kicker action {arr.tolist()} is outside the action space: angle in "
-                    f"[{space.low[0]}, {space.high[0]}] deg, power in [0, {space.high[1]}]")
-            angle, power = float(arr[0]), float(arr[1])
+            angle, power = box_shot(action, self.action_spaces[KICKER])
         self.sim.set_shot(angle, power, at_cycle=self.run_up_cycles)
         self._shot_taken = True
         self.rewards = {a: 0.0 for a in self.agents}

@@ -56,8 +56,7 @@ def _a_scenario(name: str, obj: object) -> dict[str, Any]:
 
 # scenarios by name: built in, registered, and plug-ins' (group penaltyzoo.scenarios)
 SCENARIO_REGISTRY: Registry[dict[str, Any]] = Registry("scenario", "penaltyzoo.scenarios",
-                                                       SCENARIOS, _a_scenario,
-                                                       listing="valid scenarios")
+                                                       SCENARIOS, _a_scenario)
 
 
 def scenario_env(name: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
