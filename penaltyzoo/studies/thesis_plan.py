@@ -58,7 +58,9 @@ RULE_VARIANTS: list[tuple[str, str, dict[str, Any]]] = [
      "at restitution 0.5)", {"capture_rule": "swept", "kicker_distance": 0.385,
                              "post_restitution": 0.5}),
 ]
-RULE_BASES = FAITHFUL + BEYOND
+# The beyond side is its two single-phase configs: beyond-sparse-curriculum's symmetric network
+# costs about 30 times their CPU per run, and the rules act on the shots, not on the curriculum.
+RULE_BASES = FAITHFUL + ABLATED
 
 
 def slug(label: str) -> str:

@@ -71,11 +71,12 @@ def rules_section(r: Results) -> list[str]:
     if not r.plan.rule_rows:
         return []
     return ["## What the simulator's rules change", "",
-            "The faithful and beyond configs trained again, same seeds, with their preset's "
-            "rules taken back one step at a time: capture checked continuously along each "
-            "cycle instead of HFO's end-of-cycle check, then also the package's earlier kick "
-            "(the kicker touching the ball, where HFO's referee puts it 0.1 m behind, so a "
-            "power-40 kick is slower) and inelastic posts (`docs/physics.md` has every rule "
-            "and its source). Accuracy as above; the oracle against the thesis's kicker, "
+            "The faithful configs and the single-phase beyond configs trained again, same "
+            "seeds, with their preset's rules taken back one step at a time: capture checked "
+            "continuously along each cycle instead of HFO's end-of-cycle check, then also the "
+            "package's earlier kick (the kicker touching the ball, where HFO's referee puts it "
+            "0.1 m behind, so a power-40 kick is slower) and inelastic posts "
+            "(`docs/physics.md` has every rule and its source). Accuracy as above; the oracle "
+            "against the thesis's kicker, "
             f"{r.oracle['noise_on']['trials']} trials each.", "",
             _table(r), "", *_conclusion(r)]
