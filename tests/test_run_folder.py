@@ -24,28 +24,34 @@ def _read(path):
 
 def test_a_fresh_folder_is_created_and_resumed_with_the_same_config(tmp_path):
     folder = RunFolder(tmp_path / "run")
-    assert folder.open(CONFIG, _read) is None
+    assert folder.open(CONFIG, _read, {"version": 1, "trial": 0}) == {"version": 1, "trial": 0}
+    assert not folder.resumed
     assert folder.checkpoints.is_dir() and _read(folder.config_path) == CONFIG
+    assert folder.read_state() == {"version": 1, "trial": 0}    # a run folder from the start
     folder.write_state({"version": 1, "trial": 7})
+    folder.close()
     assert folder.open({**CONFIG, "phases": ({"name": "a", "kicker": {"spec": "spread"}},)},
-                       _read) == {"version": 1, "trial": 7}          # tuples equal lists
+                       _read, {}) == {"version": 1, "trial": 7}      # tuples equal lists
+    assert folder.resumed
+    folder.close()
 
 
 @pytest.mark.parametrize("what, command", [("run", "train"), ("league", "league")])
 def test_another_run_or_a_foreign_folder_is_refused_by_name(tmp_path, what, command):
     folder = RunFolder(tmp_path / "run", what, command)
-    folder.open(CONFIG, _read)
-    folder.write_state({"version": 1})
+    folder.open(CONFIG, _read, {"version": 1})
+    folder.close()
     with pytest.raises(RunExists, match=f"holds a {what} of a different config or seed; resume "
                        f"it with `penaltyzoo {command} .*config.toml --out .*run` or choose"):
-        folder.open({**CONFIG, "seed": 2}, _read)
+        folder.open({**CONFIG, "seed": 2}, _read, {})
     folder.config_path.write_text("name = [")
     with pytest.raises(RunExists, match=f"holds a {what} whose config.toml cannot be read"):
-        folder.open(CONFIG, _read)
+        folder.open(CONFIG, _read, {})
     (tmp_path / "other").mkdir()
     (tmp_path / "other" / "notes.txt").write_text("mine")
     with pytest.raises(RunExists, match=f"not a penaltyzoo {what} folder; choose another --out"):
-        RunFolder(tmp_path / "other", what, command).open(CONFIG, _read)
+        RunFolder(tmp_path / "other", what, command).open(CONFIG, _read, {})
+    assert not (tmp_path / "other" / "config.toml").exists()
 
 
 def test_a_corrupt_or_foreign_state_is_refused(tmp_path):
@@ -60,7 +66,7 @@ def test_a_corrupt_or_foreign_state_is_refused(tmp_path):
 
 def test_checkpoints_not_named_by_the_state_are_removed(tmp_path):
     folder = RunFolder(tmp_path)
-    folder.open(CONFIG, _read)
+    folder.open(CONFIG, _read, {"version": 1})
     names = [checkpoint_name("keeper", t) for t in (250, 500)] + ["kicker-00000500.ckpt"]
     for name in names:
         folder.checkpoint(name).write_bytes(b"x")

@@ -19,6 +19,7 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.train.config import load_config
 from penaltyzoo.train.run_folder import RunFolder
+from penaltyzoo.train.state import TrainingState
 
 
 def literal(text: str) -> Any:
@@ -66,7 +67,7 @@ def players(args: argparse.Namespace, render_mode: str | None = None
     env_kwargs: dict[str, Any] = {}
     keeper_spec, keeper_args = args.keeper, key_values(args.keeper_arg, "--keeper-arg")
     checkpoint = args.checkpoint
-    folder = RunFolder(args.keeper)
+    folder = RunFolder(args.keeper, schema=TrainingState)
     if folder.path.is_dir():
         if not folder.config_path.is_file() or not folder.state_path.is_file():
             raise SystemExit(f"{folder.path} is not a penaltyzoo run folder (no config.toml and "
@@ -74,9 +75,9 @@ def players(args: argparse.Namespace, render_mode: str | None = None
         cfg = load_config(folder.config_path)
         env_kwargs.update(cfg.env)
         keeper_spec, keeper_args = cfg.keeper.spec, {**cfg.keeper.args, **keeper_args}
-        state = json.loads(folder.state_path.read_text(encoding="utf-8"))
+        state = folder.read_state()     # checked against the schema before it is trusted
         if checkpoint is None and state.get("keeper_ckpt"):
-            checkpoint = folder.checkpoint(state["keeper_ckpt"])
+            checkpoint = folder.verified_checkpoint(state, state["keeper_ckpt"])
     env_kwargs.update(key_values(args.env, "--env"))
     env = raw_env(render_mode=render_mode, **env_kwargs)
     keeper = build_agent(keeper_spec, "keeper", env, derive_seed(args.seed, "keeper"),

@@ -8,6 +8,7 @@ returned has reached the disk.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from collections import deque
@@ -65,3 +66,17 @@ def json_default(value: Any) -> Any:
 def atomic_write_json(path: str | Path, data: Any, indent: int | None = 2) -> Path:
     """``data`` as JSON in ``path``, atomically and durably."""
     return atomic_write_text(path, json.dumps(data, indent=indent, default=json_default))
+
+
+def sha256_bytes(data: bytes) -> str:
+    """The SHA-256 of ``data``, in hex."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def sha256_file(path: str | Path) -> str:
+    """The SHA-256 of the file at ``path``, in hex (read in blocks: checkpoints can be large)."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()

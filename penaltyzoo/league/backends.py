@@ -5,13 +5,23 @@ results in the order of ``tasks`` whatever order the workers finish in.  Togethe
 that are pure functions of their inputs (:mod:`penaltyzoo.league.tasks`), that makes a league's
 results independent of the backend and of the number of workers.
 
-A worker that dies (killed, out of memory) takes its task with it; the task is run again, on a
-fresh worker, up to ``max_retries`` times.  A result is handed back once per task, so nothing is
-lost and nothing is counted twice.  A task that raises an ordinary exception is not retried: the
-error is in the task, not in the worker, and it is raised here.
+Faults, contained:
+
+* a task that raises is not retried (its error is deterministic: the same task raises again);
+  the error, which names the task's players and trial (:mod:`.tasks`), stops the league;
+* a task that runs longer than ``timeout`` seconds (``[run] task_timeout``) has its worker
+  killed and stops the league with an error naming it (a plug-in that hangs);
+* a task whose worker dies (killed, out of memory) is a *lost worker*: it is run again on a
+  fresh worker, up to ``max_retries`` times.  If it loses its worker again the same way (the
+  same exit code or signal), the death is its own (a plug-in that calls ``os._exit`` or
+  crashes the interpreter) and it stops the league with an error naming it; so a plug-in that
+  exits is a lost worker the first time and a deterministic failure the second.
+
+A result is handed back once per task, so nothing is lost and nothing is counted twice.
 
 * ``serial``: in this process, one task after another (tests; no start-up cost);
-* ``local``: a pool of ``workers`` processes on this machine (the default);
+* ``local``: a pool of ``workers`` processes on this machine (the default;
+  :class:`penaltyzoo.core.pool.SupervisedPool`: no worker outlives the coordinator);
 * ``ray``: a Ray cluster: a local one with ``workers`` CPUs, or the one at ``address``
   (``pip install "penaltyzoo[ray]"``).
 """
@@ -19,18 +29,26 @@ error is in the task, not in the worker, and it is raised here.
 from __future__ import annotations
 
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol, TypeVar
 
-from penaltyzoo.core.pool import coordinated_worker, process_pool, single_threaded
+from penaltyzoo.core.pool import (
+    ItemTimedOut,
+    Lost,
+    SupervisedPool,
+    coordinated_worker,
+    exit_status,
+    single_threaded,
+)
 
 T = TypeVar("T")
 R = TypeVar("R")
 
 BACKENDS = ("serial", "local", "ray")
+DEFAULT_TASK_TIMEOUT = 3600.0     # seconds: far beyond any task of the shipped configs
 
 
 class Backend(Protocol):
@@ -42,20 +60,49 @@ class Backend(Protocol):
     def close(self) -> None: ...
 
 
+class TaskTimeout(RuntimeError):
+    """A league task ran past its time limit."""
+
+
 def _label(task: Any) -> str:
-    return str(getattr(task, "task_id", task))
+    describe = getattr(task, "describe", None)
+    return describe() if callable(describe) else str(getattr(task, "task_id", task))
+
+
+def timed_out(task: Any, seconds: float) -> TaskTimeout:
+    return TaskTimeout(
+        f"{_label(task)} ran past the task time limit of {seconds:g} s and was stopped (a "
+        "plug-in that hangs?); if it is only slow, raise task_timeout in the league "
+        "config's [run] table")
 
 
 class SerialBackend:
-    """Tasks in this process, in order."""
+    """Tasks in this process, in order (the time limit needs the main thread: a timer
+    signal interrupts the task)."""
 
     name = "serial"
 
-    def __init__(self) -> None:
+    def __init__(self, timeout: float | None = DEFAULT_TASK_TIMEOUT) -> None:
         self.workers = 1
+        self.timeout = timeout
 
     def map(self, fn: Callable[[T], R], tasks: Sequence[T]) -> list[R]:
-        return [fn(task) for task in tasks]
+        return [self._one(fn, task) for task in tasks]
+
+    def _one(self, fn: Callable[[T], R], task: T) -> R:
+        if not self.timeout or threading.current_thread() is not threading.main_thread():
+            return fn(task)
+
+        def alarm(signum: int, frame: Any) -> None:
+            raise timed_out(task, self.timeout)
+
+        old = signal.signal(signal.SIGALRM, alarm)
+        signal.setitimer(signal.ITIMER_REAL, self.timeout)
+        try:
+            return fn(task)
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, old)
 
     def close(self) -> None:
         return None
@@ -69,58 +116,60 @@ class SerialBackend:
 
 class LocalBackend:
     """A pool of worker processes (spawned: no forked torch or pymunk state), kept for the run.
-    Ctrl-C is for the coordinator, which stops at the next generation; a worker finishes its
-    task (:func:`penaltyzoo.core.pool.coordinated_worker`)."""
+    Ctrl-C is for the coordinator, which stops at the next generation (or at once, killing
+    the workers, on SIGTERM or a second Ctrl-C); a worker finishes its task
+    (:func:`penaltyzoo.core.pool.coordinated_worker`)."""
 
     name = "local"
 
-    def __init__(self, workers: int = 2, max_retries: int = 3) -> None:
+    def __init__(self, workers: int = 2, max_retries: int = 3,
+                 timeout: float | None = DEFAULT_TASK_TIMEOUT) -> None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValueError(f"workers must be a positive integer, got {workers!r}")
         self.workers = workers
         self.max_retries = int(max_retries)
-        self.restarts = 0            # pools replaced after a worker died
-        self._pool: ProcessPoolExecutor | None = None
-
-    def _ensure_pool(self) -> ProcessPoolExecutor:
-        if self._pool is None:
-            self._pool = process_pool(self.workers, coordinated_worker)
-        return self._pool
+        self.timeout = timeout
+        self.restarts = 0            # workers replaced after one died
+        self._pool: SupervisedPool | None = None
 
     def map(self, fn: Callable[[T], R], tasks: Sequence[T]) -> list[R]:
+        if self._pool is None:
+            self._pool = SupervisedPool(self.workers, coordinated_worker)
         results: list[Any] = [None] * len(tasks)
-        attempts = [0] * len(tasks)
+        deaths: dict[int, list[int | None]] = {}
         todo = list(range(len(tasks)))
         while todo:
-            pool = self._ensure_pool()
-            futures = {pool.submit(fn, tasks[i]): i for i in todo}
+            try:
+                out = self._pool.run(fn, [tasks[i] for i in todo], self.timeout)
+            except ItemTimedOut as err:
+                raise timed_out(tasks[todo[err.index]], err.seconds) from None
             lost = []
-            for future in as_completed(futures):
-                i = futures[future]
-                try:
-                    results[i] = future.result()
-                except BrokenProcessPool:
-                    lost.append(i)      # its worker died, or another did and took the pool
-            if lost:
-                self._replace_pool()
-                for i in lost:
-                    attempts[i] += 1
-                    if attempts[i] > self.max_retries:
-                        raise RuntimeError(
-                            f"task {_label(tasks[i])} lost its worker {attempts[i]} times "
-                            f"(max_retries = {self.max_retries}); giving up")
-            todo = sorted(lost)
+            for i, result in zip(todo, out, strict=True):
+                if isinstance(result, Lost):
+                    self._lost(tasks[i], deaths.setdefault(i, []), result.exitcode)
+                    lost.append(i)
+                else:
+                    results[i] = result
+            todo = lost
         return results
 
-    def _replace_pool(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-        self._pool = None
+    def _lost(self, task: Any, history: list[int | None], exitcode: int | None) -> None:
+        """A task lost its worker: retried, unless that is the same death again (its own) or
+        one too many."""
+        if history and history[-1] == exitcode:
+            raise RuntimeError(
+                f"{_label(task)} killed its worker twice in a row ({exit_status(exitcode)} "
+                "both times): the failure is the task's own (a plug-in that exits the process, "
+                "e.g. with os._exit, or crashes it), so it is not retried")
+        history.append(exitcode)
+        if len(history) > self.max_retries:
+            raise RuntimeError(f"{_label(task)} lost its worker {len(history)} times "
+                               f"(max_retries = {self.max_retries}); giving up")
         self.restarts += 1
 
     def close(self) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool.close()
             self._pool = None
 
     def __enter__(self) -> LocalBackend:
@@ -135,8 +184,8 @@ class RayBackend:
 
     name = "ray"
 
-    def __init__(self, workers: int = 2, address: str | None = None, max_retries: int = 3
-                 ) -> None:
+    def __init__(self, workers: int = 2, address: str | None = None, max_retries: int = 3,
+                 timeout: float | None = DEFAULT_TASK_TIMEOUT) -> None:
         try:
             import ray
         except ImportError:
@@ -144,6 +193,7 @@ class RayBackend:
         self.ray = ray
         self.workers = int(workers)
         self.max_retries = int(max_retries)
+        self.timeout = timeout
         self._owns = False
         if not ray.is_initialized():
             # Workers import what this process imports: give them its sys.path (plug-ins from
@@ -163,6 +213,13 @@ class RayBackend:
         remote = self._remotes[fn]
         refs = [remote.remote(fn, task) for task in tasks]
         try:
+            pending = list(refs)
+            while pending:      # the limit here: no task finished for ``timeout`` seconds
+                ready, pending = ray.wait(pending, num_returns=1, timeout=self.timeout)
+                if not ready:
+                    for ref in pending:
+                        ray.cancel(ref, force=True)
+                    raise timed_out(tasks[refs.index(pending[0])], self.timeout)
             return ray.get(refs)
         except ray.exceptions.WorkerCrashedError as err:
             raise RuntimeError(f"a Ray task lost its worker more than max_retries = "
@@ -198,12 +255,13 @@ def _worker_once() -> None:
 
 
 def make_backend(name: str, workers: int = 2, address: str | None = None,
-                 max_retries: int = 3) -> Backend:
-    """The backend called ``name`` (one of :data:`BACKENDS`)."""
+                 max_retries: int = 3, timeout: float | None = DEFAULT_TASK_TIMEOUT) -> Backend:
+    """The backend called ``name`` (one of :data:`BACKENDS`); ``timeout``: each task's time
+    limit in seconds."""
     if name == "serial":
-        return SerialBackend()
+        return SerialBackend(timeout)
     if name == "local":
-        return LocalBackend(workers, max_retries)
+        return LocalBackend(workers, max_retries, timeout)
     if name == "ray":
-        return RayBackend(workers, address, max_retries)
+        return RayBackend(workers, address, max_retries, timeout)
     raise ValueError(f"unknown backend {name!r}; valid backends: {', '.join(BACKENDS)}")

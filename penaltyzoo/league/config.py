@@ -21,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from penaltyzoo.core.toml import read_toml
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, scenario_env
+from penaltyzoo.league.backends import DEFAULT_TASK_TIMEOUT
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import AgentSpec, check_env_keys, format_validation_errors
 
@@ -131,6 +132,8 @@ class Run(_Strict):
     workers: int = Field(2, ge=1)
     ray_address: str | None = None
     max_retries: int = Field(3, ge=0)             # re-runs of a task whose worker died
+    # seconds a task may run before it is stopped as hung (league/backends.py)
+    task_timeout: float = Field(DEFAULT_TASK_TIMEOUT, gt=0)
     summary_every: int = Field(1, ge=1)           # generations between printed summaries
     flush_every: int = Field(2000, ge=1)          # trial records between Parquet parts
 
@@ -145,7 +148,7 @@ class Report(_Strict):
 class LeagueConfig(_Strict):
     name: str = Field(min_length=1)
     description: str = ""
-    seed: int = 0
+    seed: int = Field(0, ge=0)
     scenario: str | None = None        # a penaltyzoo.envs.scenarios name; env keys override it
     env: dict[str, Any] = Field(default_factory=dict)
     keepers: tuple[Member, ...] = Field(min_length=1)

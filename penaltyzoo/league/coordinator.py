@@ -103,25 +103,34 @@ class League:
     # ------------------------------------------------------------------ the run
     def run(self) -> dict[str, Any]:
         """Play the league to its end (or to an interruption); returns the summary."""
-        state = self.folder.open(self._resolved(), _saved_config, _identity)
-        if state is not None and state["stage"] == "done" and self.folder.has_summary():
+        # locked, and a league folder from its first write: state.json before any trial
+        state = self.folder.open(self._resolved(), _saved_config, lambda: initial_state(
+            self.cfg, self.seed, self.env_kwargs, self.store), _identity)
+        try:
+            return self._run(state)
+        finally:
+            self.folder.close()
+
+    def _run(self, state: dict[str, Any]) -> dict[str, Any]:
+        if state["stage"] == "done" and self.folder.has_summary():
             return self.folder.read_summary()
         self._t0 = time.perf_counter()
-        if state is None:
-            state = initial_state(self.cfg, self.seed, self.env_kwargs, self.store)
-            self.folder.write_state(state)
-        elif state["stage"] != "done":
+        if self.folder.resumed and state["stage"] != "done":
             state["interruptions"] = state.get("interruptions", 0) + 1
             truncate_records(self.dir, state["trial"])
         self.state = LeagueState.from_dict(state, self.cfg)
         own_backend = self.backend is None
         backend = self.backend or make_backend(self.cfg.run.backend, self.cfg.run.workers,
-                                               self.cfg.run.ray_address, self.cfg.run.max_retries)
+                                               self.cfg.run.ray_address, self.cfg.run.max_retries,
+                                               self.cfg.run.task_timeout)
         self.writer = RecordWriter(self.dir, self.cfg.run.flush_every)
         self.results = Results(self.state, self.writer, self.dir.name, self.store)
         bar = league_bar(self.progress, self.cfg, state)
         try:
-            if not self._play(backend, bar):
+            try:
+                if not self._play(backend, bar):
+                    return self._interrupted()
+            except KeyboardInterrupt:           # SIGTERM, or a second Ctrl-C
                 return self._interrupted()
             self.writer.close()
             # done; the summary last, so a league stopped while writing it just writes it again
@@ -139,7 +148,9 @@ class League:
     def _play(self, backend: Backend, bar: Any) -> bool:
         """Generations, then the closing evaluations, each committed; False if stopped."""
         played = 0
-        with StopFlag(self.stop_after) as stop:
+        # SIGTERM stops at once (a generation may be long, or hang in a plug-in): the
+        # workers are killed and the last committed generation stands
+        with StopFlag(self.stop_after, terminate_now=True) as stop:
             while self.state.data["stage"] != "done":
                 if stop.due(played):
                     return False

@@ -41,9 +41,11 @@ class Planner:
         if isinstance(who, Learner):
             m = self.cfg.member(who.name)
             return AgentPayload(who.label + ("+" if learning else ""), m.spec, dict(m.args),
-                                self.store.read(who.checkpoint), who.setup_seed)
+                                self.store.read(who.checkpoint), who.setup_seed, who.name,
+                                who.checkpoint)
         return AgentPayload(who.name, who.spec, dict(who.args),
-                            self.store.read(who.checkpoint), 0)
+                            self.store.read(who.checkpoint), 0, who.source,
+                            who.checkpoint or "")
 
     def candidates(self, learner: Learner, state: LeagueState) -> tuple[list[str], list[str]]:
         """(learners to self-play, pool entries) the matchmaker may draw for ``learner``."""

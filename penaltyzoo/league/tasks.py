@@ -8,12 +8,15 @@ from the seeds in the task, so running a task again (on another worker, another 
 worker died) gives the same result.  That is what makes a league deterministic.
 
 Checkpoints travel as bytes, not paths, so a worker on another machine (Ray) needs no shared
-file system.
+file system.  A failure inside a task (a plug-in that raises, a checkpoint that does not load)
+is raised as a :class:`TaskError` that names the task, the player at fault (its spec and league
+member), the match and the trial, and the league's own name of the checkpoint.
 """
 
 from __future__ import annotations
 
 import tempfile
+import traceback
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,6 +39,12 @@ class AgentPayload:
     args: Mapping[str, Any] = field(default_factory=dict)
     checkpoint: bytes | None = None
     setup_seed: int = 0
+    member: str = ""               # the league member it comes from (for errors)
+    checkpoint_name: str = ""      # the league's file of ``checkpoint`` (for errors)
+
+    def describe(self, role: str) -> str:
+        member = f", league member {self.member!r}" if self.member else ""
+        return f"{role} {self.label!r} (spec {self.spec!r}{member})"
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,16 @@ class Task:
     agent: AgentPayload
     learn: bool
     matches: tuple[MatchPlan, ...]
+
+    def describe(self) -> str:
+        """The task and its players, for errors."""
+        other = "kicker" if self.role == "keeper" else "keeper"
+        rivals = "; ".join(dict.fromkeys(m.opponent.describe(other) for m in self.matches))
+        return f"league task {self.task_id}: {self.agent.describe(self.role)} against {rivals}"
+
+
+class TaskError(RuntimeError):
+    """A league task failed; the message names where."""
 
 
 @dataclass
@@ -80,12 +99,28 @@ def checkpoint_bytes(agent: Agent) -> bytes:
         return path.read_bytes()
 
 
-def load_bytes(agent: Agent, data: bytes) -> None:
-    """``agent.load`` from memory."""
+def load_bytes(agent: Agent, data: bytes, name: str = "") -> None:
+    """``agent.load`` from memory; an error names the checkpoint ``name`` (the league's
+    file), not the temporary copy."""
     with tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-") as tmp:
-        path = Path(tmp) / "agent.ckpt"
+        path = Path(tmp) / (name or "agent.ckpt")
         path.write_bytes(data)
-        agent.load(path)
+        try:
+            agent.load(path)
+        except Exception as err:
+            if not name:
+                raise
+            text = str(err).replace(str(path), f"checkpoints/{name}")
+            raise type(err)(text) if _plain(err) else ValueError(text) from None
+
+
+def _plain(err: Exception) -> bool:
+    """Whether ``type(err)(message)`` rebuilds an error of its kind."""
+    try:
+        type(err)("x")
+    except Exception:
+        return False
+    return True
 
 
 def reseed(agent: Agent, seed: int) -> None:
@@ -107,21 +142,57 @@ def build(payload: AgentPayload, role: str, env: raw_env, frozen: bool,
         payload.setup_seed)
     agent = build_agent(payload.spec, role, env, setup_seed, **dict(payload.args))
     if payload.checkpoint is not None:
-        load_bytes(agent, payload.checkpoint)
+        load_bytes(agent, payload.checkpoint, payload.checkpoint_name)
     agent.train(not frozen)
     if frozen and seed is not None:
         reseed(agent, seed)
     return agent
 
 
+class _Where:
+    """Where a task is, for its error: who is being built or playing, and which trial."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.doing = "setting up"
+        self.players: dict[int, str] = {}     # id(agent) -> its description
+
+    def player(self, agent: Agent, payload: AgentPayload, role: str) -> None:
+        self.players[id(agent)] = payload.describe(role)
+
+    def error(self, err: Exception) -> TaskError:
+        """``err`` as a TaskError that names the player whose code raised it (the innermost
+        frame of one of the task's agents), the task and the trial."""
+        culprit = None
+        for frame, _ in traceback.walk_tb(err.__traceback__):
+            owner = frame.f_locals.get("self")
+            if owner is not None and id(owner) in self.players:
+                culprit = self.players[id(owner)]
+        by = f"{culprit} raised" if culprit else "raised"
+        return TaskError(f"{self.task.describe()}: {by} {type(err).__name__}: {err} "
+                         f"({self.doing})")
+
+
 def run_task(task: Task) -> TaskResult:
     """Play the task's matches in order; the worker's entry point."""
+    where = _Where(task)
+    try:
+        return _play_task(task, where)
+    except Exception as err:
+        raise where.error(err) from err
+
+
+def _play_task(task: Task, where: _Where) -> TaskResult:
     env = raw_env(**dict(task.env))
     other = "kicker" if task.role == "keeper" else "keeper"
+    where.doing = f"building {task.agent.describe(task.role)}"
     agent = build(task.agent, task.role, env, frozen=not task.learn)
+    where.player(agent, task.agent, task.role)
     results = []
     for plan in task.matches:
+        where.doing = f"building {plan.opponent.describe(other)} for match {plan.index}"
         opponent = build(plan.opponent, other, env, frozen=True, seed=plan.seed)
+        where.player(opponent, plan.opponent, other)
         if not task.learn:
             reseed(agent, derive_seed(plan.seed, "agent"))
         keeper, kicker = (agent, opponent) if task.role == "keeper" else (opponent, agent)
@@ -132,10 +203,12 @@ def run_task(task: Task) -> TaskResult:
         learn_kicker = task.learn and task.role == "kicker"
         rows = []
         for t in range(plan.trials):
+            where.doing = f"match {plan.index}, trial {t} of {plan.trials}"
             seed = trial_seed(plan.seed, t)
             record = match.play(seed, learn=learn_keeper, learn_kicker=learn_kicker)
             rows.append({"seed": seed, **record})
         results.append(MatchResult(plan.index, labels[0], labels[1], rows))
+    where.doing = "saving the learner's checkpoint"
     stats = {}
     if task.learn and callable(getattr(agent, "stats", None)):
         stats = {k: v for k, v in agent.stats().items()

@@ -33,11 +33,11 @@ from penaltyzoo.train.curriculum import PhaseProgress, Promoter
 from penaltyzoo.train.hooks import phase_hook
 from penaltyzoo.train.progress import progress_bar, tick
 from penaltyzoo.train.run_folder import RunExists, RunFolder, StopFlag, checkpoint_name
+from penaltyzoo.train.state import STATE_VERSION, TrainingState, new_state
 from penaltyzoo.train.summary import EVAL_PHASE, summarise
 
-__all__ = ["EVAL_PHASE", "STATE_VERSION", "RunExists", "TrainingRun", "default_run_dir"]
-
-STATE_VERSION = 1
+__all__ = ["EVAL_PHASE", "STATE_VERSION", "RunExists", "TrainingRun", "default_run_dir",
+           "new_state"]
 
 
 def default_run_dir(cfg: Config, seed: int, root: str | Path = "runs") -> Path:
@@ -46,13 +46,6 @@ def default_run_dir(cfg: Config, seed: int, root: str | Path = "runs") -> Path:
 
 def _saved_config(path: Path) -> dict[str, Any]:
     return config_to_dict(load_config(path))
-
-
-def new_state() -> dict[str, Any]:
-    """The state of a run that has not played a trial yet."""
-    return {"version": STATE_VERSION, "trial": 0, "phase_index": 0, "phases": [],
-            "stage": "train", "eval_trials": 0, "wall_seconds": 0.0, "keeper_ckpt": None,
-            "kicker_ckpt": None, "interruptions": 0}
 
 
 class TrainingRun:
@@ -68,7 +61,7 @@ class TrainingRun:
         self.max_trials = max_trials          # cap on every phase's budget (smoke runs)
         self.command = command
         self.stop_after = stop_after          # stop (as if interrupted) after this many trials
-        self.folder = RunFolder(self.dir, "run", "train", STATE_VERSION)
+        self.folder = RunFolder(self.dir, "run", "train", STATE_VERSION, schema=TrainingState)
 
     def _resolved(self) -> dict[str, Any]:
         d = config_to_dict(self.cfg)
@@ -78,18 +71,76 @@ class TrainingRun:
     # ------------------------------------------------------------------ the run
     def run(self) -> dict[str, Any]:
         cfg = self.cfg
-        state = self.folder.open(self._resolved(), _saved_config)
-        if state is not None and state["stage"] == "done":
-            return self.folder.read_summary()
+        # every agent is built once before the folder is touched: a bad spec or argument
+        # writes nothing
         self.env = raw_env(**cfg.env)
         self.keeper = build_agent(cfg.keeper.spec, "keeper", self.env,
                                   derive_seed(self.seed, "keeper"), **cfg.keeper.args)
-        if state is None:
-            state = new_state()
-        else:
+        self._check_kickers()
+        state = self.folder.open(self._resolved(), _saved_config, new_state(self.max_trials))
+        try:
+            self._settings(state)
+            if state["stage"] == "done":
+                return self._finished(state)
+            return self._run(state)
+        finally:
+            self.folder.close()
+
+    def _check_kickers(self) -> None:
+        specs = [p.kicker for p in self.cfg.phases] + [self.cfg.eval_kicker()]
+        for i, spec in enumerate(specs):
+            try:
+                build_agent(spec.spec, "kicker", self.env, 0, **spec.args)
+            except (ValueError, TypeError) as err:
+                where = (f"phases.{i}.kicker" if i < len(self.cfg.phases)
+                         else "evaluation.kicker")
+                raise ValueError(f"{where}: {err}") from None
+
+    def _settings(self, state: dict[str, Any]) -> None:
+        """The command-line settings the run started with are kept: a resume without them
+        takes them, a resume with others is refused by name."""
+        saved = state.get("settings")
+        if saved is None:                       # a state from before settings were kept
+            return
+        if self.max_trials is None:
+            self.max_trials = saved.get("max_trials")
+        elif saved.get("max_trials") != self.max_trials:
+            was = saved.get("max_trials")
+            flag = "without --max-trials" if was is None else f"with --max-trials {was}"
+            status = "finished" if state["stage"] == "done" else "was started"
+            raise RunExists(
+                f"{self.dir} holds a run that {status} {flag}; --max-trials {self.max_trials} "
+                f"would change it: {'read it back' if status == 'finished' else 'resume it'} "
+                f"with `{self._resume_command(was)}`, or choose another --out to train with "
+                f"--max-trials {self.max_trials}")
+        self.folder.resume_flags = self._flags(self.max_trials)
+
+    @staticmethod
+    def _flags(max_trials: int | None) -> str:
+        return "" if max_trials is None else f"--max-trials {max_trials}"
+
+    def _resume_command(self, max_trials: int | None) -> str:
+        self.folder.resume_flags = self._flags(max_trials)
+        return self.folder.resume_command
+
+    def _finished(self, state: dict[str, Any]) -> dict[str, Any]:
+        """A finished run's summary; written again from the folder if the run ended before
+        it was (its records are complete)."""
+        if self.folder.has_summary():
+            return self.folder.read_summary()
+        self.state = state
+        if state["keeper_ckpt"]:
+            self.keeper.load(self.folder.verified_checkpoint(state, state["keeper_ckpt"]))
+        self.keeper.train(False)
+        return self._write_summary()
+
+    def _run(self, state: dict[str, Any]) -> dict[str, Any]:
+        if state["stage"] == "created":
+            state["stage"] = "train"
+        if self.folder.resumed:
             self._restore(state)
         self.state = state
-        self.writer = RecordWriter(self.dir, cfg.run.flush_every)
+        self.writer = RecordWriter(self.dir, self.cfg.run.flush_every)
         self._t0 = time.perf_counter()
         self._since_start = 0
         try:
@@ -99,6 +150,8 @@ class TrainingRun:
                     return self._interrupted()
                 if state["stage"] == "eval" and not self._evaluate():
                     return self._interrupted()
+        except KeyboardInterrupt:               # a second Ctrl-C: the last checkpoint stands
+            return self._interrupted()
         finally:
             self.writer.close()
         return self._finish()
@@ -108,7 +161,7 @@ class TrainingRun:
         state["interruptions"] = state.get("interruptions", 0) + 1
         truncate_records(self.dir, state["trial"])
         if state["keeper_ckpt"]:
-            self.keeper.load(self.folder.checkpoint(state["keeper_ckpt"]))
+            self.keeper.load(self.folder.verified_checkpoint(state, state["keeper_ckpt"]))
 
     def _kicker_for(self, stage: str, index: int) -> Agent:
         """The kicker of phase ``index`` (its hook's arguments on top) or of the evaluation,
@@ -122,7 +175,7 @@ class TrainingRun:
                              derive_seed(self.seed, stage, index), **args)
         ckpt = self.state.get("kicker_ckpt")
         if ckpt and self.state.get("kicker_stage") == [stage, index]:
-            kicker.load(self.folder.checkpoint(ckpt))
+            kicker.load(self.folder.verified_checkpoint(self.state, ckpt))
         return kicker
 
     # ------------------------------------------------------------------ training
@@ -271,6 +324,11 @@ class TrainingRun:
             kicker.save(self.folder.checkpoint(kicker_name))
             state["kicker_ckpt"] = kicker_name
             state["kicker_stage"] = [stage, index]
+        sums = state.get("checksums", {})
+        state["checksums"] = {n: sums[n] for n in (state.get("kicker_ckpt"),) if n in sums}
+        self.folder.record_checksum(state, keeper_name)
+        if kicker is not None:
+            self.folder.record_checksum(state, state["kicker_ckpt"])
         state["wall_seconds"] = state.get("wall_seconds", 0.0) + self._lap()
         self.folder.write_state(state)
         self.folder.prune_checkpoints({state["keeper_ckpt"], state.get("kicker_ckpt")})
@@ -288,6 +346,10 @@ class TrainingRun:
     def _finish(self) -> dict[str, Any]:
         self.state["wall_seconds"] += self._lap()
         self.folder.write_state(self.state)
+        return self._write_summary()
+
+    def _write_summary(self) -> dict[str, Any]:
+        """summary.json from the folder's records and state, and the keeper as it ended."""
         summary = summarise(self.dir, self.cfg, self.state, self.seed, self.command)
         keeper: dict[str, Any] = {"name": self.keeper.name}
         for key in ("stats", "diagnostics"):
