@@ -22,6 +22,8 @@ def _pair(value: Sequence[float], name: str) -> tuple[float, float]:
         lo, hi = (float(v) for v in value)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be [low, high], got {value!r}") from None
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        raise ValueError(f"{name} must be finite numbers [low, high], got [{lo}, {hi}]")
     if hi < lo:
         raise ValueError(f"{name} must have low <= high, got [{lo}, {hi}]")
     return lo, hi
@@ -69,6 +71,9 @@ class SpreadKicker(ScriptedKicker):
         self.offset = float(offset)
         self.whole_degrees = bool(whole_degrees)
         lo, hi = self.angle_range
+        if self.whole_degrees and np.ceil(lo) > np.floor(hi):
+            raise ValueError(f"angle_range [{lo:g}, {hi:g}] holds no whole degree; widen it or "
+                             "pass whole_degrees = false")
         self.name = f"spread[{lo:g},{hi:g}]" + (f"{self.offset:+g}" if self.offset else "")
 
     def choose(self) -> tuple[float, float]:

@@ -25,12 +25,17 @@ def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
     """The TOML file ``path`` as a dict: ``FileNotFoundError`` if there is none, ``ValueError``
     naming the file if it is not valid TOML (``what`` says what the file should be)."""
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{what} file {path} is a folder, not a TOML file")
     if not path.is_file():
         raise FileNotFoundError(f"{what} file {path} does not exist")
     try:
         return tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as err:
         raise ValueError(f"{what} {path} is not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ValueError(f"{what} {path} is not a text file (not UTF-8: {err.reason} at byte "
+                         f"{err.start})") from None
 
 
 def dump_toml(data: Mapping[str, Any]) -> str:
@@ -56,6 +61,14 @@ def _value(v: Any) -> str:
     raise ValueError(f"cannot write {type(v).__name__} to TOML")
 
 
+def _named_value(key: str, v: Any) -> str:
+    """``_value(v)``, its error naming ``key``."""
+    try:
+        return _value(v)
+    except ValueError as err:
+        raise ValueError(f"{key}: {err}") from None
+
+
 def _key(k: str) -> str:
     return k if k.replace("_", "").replace("-", "").isalnum() else _value(k)
 
@@ -71,7 +84,7 @@ def _emit_table(out: list[str], path: list[str], table: dict[str, Any]) -> None:
         out.append("")
         out.append(f"[{'.'.join(_key(p) for p in path)}]")
     for k, v in scalars.items():
-        out.append(f"{_key(k)} = {_value(v)}")
+        out.append(f"{_key(k)} = {_named_value('.'.join(path + [k]), v)}")
     for k, v in table.items():
         if isinstance(v, Mapping):
             _emit_table(out, path + [k], {kk: vv for kk, vv in v.items() if vv is not None})
@@ -81,4 +94,4 @@ def _emit_table(out: list[str], path: list[str], table: dict[str, Any]) -> None:
                 out.append(f"[[{'.'.join(_key(p) for p in path + [k])}]]")
                 for kk, vv in item.items():
                     if vv is not None:
-                        out.append(f"{_key(kk)} = {_value(vv)}")
+                        out.append(f"{_key(kk)} = {_named_value('.'.join(path + [k, kk]), vv)}")

@@ -33,6 +33,7 @@ from penaltyzoo.envs.actions import (
 )
 from penaltyzoo.envs.inputs import (
     box_shot,
+    check_inputs,
     check_number,
     check_options,
     discrete_index,
@@ -94,6 +95,8 @@ class raw_env(AECEnv):
         self.preset = make_preset(preset, preset_overrides)
         check_options(run_up_cycles, max_cycles, max_shot_angle, shaping_scale, render_mode,
                        kicker_actions, self.metadata["render_modes"])
+        check_inputs(noise, keeper_stay, outcome_rewards, kicker_rewards, kicker_powers,
+                     kicker_aim_margin, centre_half_width)
         p = self.preset
         self.centre_half_width = (p.goal_width / 6 if centre_half_width is None
                                   else float(centre_half_width))
@@ -109,8 +112,6 @@ class raw_env(AECEnv):
         self.keeper_action_table = keeper_action_set(keeper_actions, keeper_stay)
         self.reward_fn = make_keeper_reward(keeper_reward, outcome_rewards, shaping_scale)
         self.kicker_rewards = {"goal": 1.0, "other": -1.0, **dict(kicker_rewards or {})}
-        if set(self.kicker_rewards) - {"goal", "other"}:
-            raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
         self.kicker_mode = kicker_actions
         self.kicker_action_table, kicker_space = kicker_actions_of(
             p, kicker_actions, kicker_aims, kicker_powers, kicker_aim_margin, max_shot_angle)

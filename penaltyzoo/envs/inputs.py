@@ -4,7 +4,7 @@ option or the action and the valid choices."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -72,18 +72,75 @@ def kicker_actions_of(p: Preset, mode: str, aims: Any, powers: Sequence[float],
     return table, spaces.Discrete(len(table))
 
 
+BOX_TOLERANCE = 1e-6     # a box shot this far outside the box is taken as on its edge
+
+
 def box_shot(action: Any, space: spaces.Box) -> tuple[float, float]:
-    """A ``box`` kicker action as (angle_deg, power), or a ValueError naming the valid box."""
-    try:
-        arr = np.asarray(action, dtype=np.float64)
-    except (TypeError, ValueError):
-        arr = None
-    if arr is None or arr.shape != (2,) or not np.all(np.isfinite(arr)):
+    """A ``box`` kicker action as (angle_deg, power), or a ValueError naming the valid box.
+    Only real numbers are taken (an int or float array; no bool, complex, object or string:
+    ``["10", "40"]`` is refused, as the keeper refuses ``'2'``); a value within
+    :data:`BOX_TOLERANCE` of the box is put on its edge, one further out is refused."""
+    arr = np.asarray(action) if not isinstance(action, (str, bytes)) else None
+    if arr is None or arr.dtype.kind not in "iuf":
+        kind = "a string" if arr is None else f"dtype {arr.dtype}"
+        raise ValueError("kicker action must be a finite array [angle_deg, power] of shape "
+                         f"(2,) of real numbers (ints or floats), got {kind}: {action!r}")
+    arr = arr.astype(np.float64)
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
         raise ValueError(
             "kicker action must be a finite array [angle_deg, power] of shape (2,), "
             f"got {action!r}")
-    if np.any(arr < space.low - 1e-6) or np.any(arr > space.high + 1e-6):
+    low, high = space.low.astype(np.float64), space.high.astype(np.float64)
+    if np.any(arr < low - BOX_TOLERANCE) or np.any(arr > high + BOX_TOLERANCE):
         raise ValueError(
             f"kicker action {arr.tolist()} is outside the action space: angle in "
             f"[{space.low[0]}, {space.high[0]}] deg, power in [0, {space.high[1]}]")
+    arr = np.clip(arr, low, high)
     return float(arr[0]), float(arr[1])
+
+
+def check_flags(noise: Any, keeper_stay: Any) -> None:
+    """``noise`` (a bool, or a mapping of ``ball``/``kick``/``keeper`` to bools) and
+    ``keeper_stay``: booleans, not strings that look like them (``'no'`` is truthy)."""
+    if not isinstance(keeper_stay, (bool, np.bool_)):
+        raise ValueError(f"keeper_stay must be true or false, got {keeper_stay!r}")
+    if isinstance(noise, (bool, np.bool_)):
+        return
+    if not isinstance(noise, Mapping):
+        raise ValueError(f"noise must be true, false or a table of ball/kick/keeper flags, "
+                         f"got {noise!r}")
+    for key, value in noise.items():
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"noise.{key} must be true or false, got {value!r}")
+
+
+def check_rewards(name: str, rewards: Any) -> None:
+    """A table of rewards (``outcome_rewards``, ``kicker_rewards``): finite numbers."""
+    if rewards is None:
+        return
+    if not isinstance(rewards, Mapping):
+        raise ValueError(f"{name} must be a table of outcome = number, got {rewards!r}")
+    for key, value in rewards.items():
+        check_number(f"{name}.{key}", value)
+
+
+def check_inputs(noise: Any, keeper_stay: Any, outcome_rewards: Any, kicker_rewards: Any,
+                 kicker_powers: Any, kicker_aim_margin: Any, centre_half_width: Any) -> None:
+    """The flag, reward and number options' checks, to the type, each error naming its
+    option (before anything converts them: ``float('x')`` names nothing)."""
+    check_flags(noise, keeper_stay)
+    check_rewards("outcome_rewards", outcome_rewards)
+    check_rewards("kicker_rewards", kicker_rewards)
+    if kicker_rewards is not None and set(kicker_rewards) - {"goal", "other"}:
+        raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
+    if isinstance(kicker_powers, (str, bytes, Mapping)) or not isinstance(kicker_powers,
+                                                                         Sequence):
+        raise ValueError(f"kicker_powers must be a list of numbers, got {kicker_powers!r}")
+    if not kicker_powers:
+        raise ValueError("kicker_powers must hold at least one power")
+    for i, power in enumerate(kicker_powers):
+        check_number(f"kicker_powers[{i}]", power, 0)
+    for name, value in (("kicker_aim_margin", kicker_aim_margin),
+                        ("centre_half_width", centre_half_width)):
+        if value is not None:
+            check_number(name, value, 0)

@@ -173,9 +173,20 @@ def read_json_checkpoint(path: str | Path, format_tag: str, what: str) -> dict[s
 
 
 def _factory(role: str) -> Callable[[str, object], Callable[..., Any]]:
+    """The registry's check: a spec must name a class that implements the protocol, checked
+    before anything is called (``os:system`` names a function: refused, never run)."""
+
     def check(name: str, obj: object) -> Callable[..., Any]:
-        if not callable(obj):
-            raise ValueError(f"{role} {name!r} is a {type(obj).__name__}, not a class")
+        if not inspect.isclass(obj):
+            what = "function" if callable(obj) else type(obj).__name__
+            raise TypeError(f"{role} spec {name!r} names a {what} ({obj!r}), not an agent "
+                            "class; a spec must name a class with the agent protocol "
+                            "(subclass penaltyzoo.BaseAgent)")
+        missing = [m for m in REQUIRED_METHODS if not callable(getattr(obj, m, None))]
+        if missing:
+            raise TypeError(
+                f"{role} spec {name!r}: {obj.__qualname__} does not implement the agent "
+                f"protocol (missing {', '.join(missing)}); subclass penaltyzoo.BaseAgent")
         return obj  # type: ignore[return-value]
 
     return check
@@ -219,14 +230,7 @@ def resolve(spec: str, role: str) -> Callable[..., Any]:
 
 def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:
     """Build the agent a spec names, with keyword arguments, and check it keeps the protocol."""
-    factory = resolve(spec, role)
-    if inspect.isclass(factory):
-        missing = [m for m in REQUIRED_METHODS if not callable(getattr(factory, m, None))]
-        if missing:
-            raise TypeError(
-                f"{role} spec {spec!r}: {factory.__qualname__} does not implement the agent "
-                f"protocol (missing {', '.join(missing)}); subclass penaltyzoo.BaseAgent"
-            )
+    factory = resolve(spec, role)      # a class with the protocol's methods, or an error
     try:
         agent = factory(**kwargs)
     except TypeError as err:

@@ -122,7 +122,7 @@ class RunSettings(_Strict):
 class Config(_Strict):
     name: str = Field(min_length=1)
     description: str = ""
-    seed: int = 0
+    seed: int = Field(0, ge=0)
     env: dict[str, Any] = Field(default_factory=dict)
     keeper: AgentSpec
     phases: tuple[Phase, ...] = Field(min_length=1)
@@ -151,7 +151,12 @@ class Config(_Strict):
 def format_validation_errors(err: ValidationError) -> str:
     """A pydantic error as one line per bad key: ``  phases.0.max_trials: <message>``."""
     lines = []
-    for e in err.errors():
+    errors = err.errors()
+    for e in errors:
+        if e["type"] == "too_short" and any(
+                len(o["loc"]) > len(e["loc"]) and o["loc"][:len(e["loc"])] == e["loc"]
+                for o in errors):
+            continue        # pydantic's echo of an item's own error ("at least 1 item, not 0")
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
         msg = e["msg"]
         if e["type"] == "extra_forbidden":

@@ -44,6 +44,8 @@ def play_eval(env, keeper: Agent, kicker: Agent, trials: int, seed: int, progres
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.trials < 1:             # a rate of no trials is no rate
+        raise ValueError(f"--trials must be at least 1 for an evaluation, got {args.trials}")
     env, keeper, kicker = players(args)
     df = play_eval(env, keeper, kicker, args.trials, args.seed, not args.no_progress)
     n = len(df)
