@@ -15,8 +15,10 @@ import pytest
 from penaltyzoo.core.lock import FolderLock, FolderLocked
 from penaltyzoo.core.toml import dump_toml, read_toml
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.league.state import CheckpointStore
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import load_config, parse_config
+from penaltyzoo.train.run_folder import RunExists, RunFolder
 
 BOX_ACTIONS = [
     (np.array([True, False]), "got dtype bool"),
@@ -122,3 +124,17 @@ def test_a_held_lock_is_refused_naming_its_holder(tmp_path):
     assert json.loads((tmp_path / ".lock").read_text())["pid"] == os.getpid()
     lock.release()
     assert FolderLock(tmp_path).acquire().took_over is None    # a released lock is not stale
+
+
+def test_a_league_checkpoint_is_checked_against_the_sha256_its_state_recorded(tmp_path):
+    folder = RunFolder(tmp_path)
+    folder.checkpoints.mkdir()
+    store = CheckpointStore(folder)
+    store.write("dqn@v1.ckpt", b"weights" * 100)
+    recorded = store.checksums({"dqn@v1.ckpt", None})
+    path = folder.checkpoint("dqn@v1.ckpt")
+    path.write_bytes(b"weights" * 99 + b"weighTs")          # one bit flipped
+    resumed = CheckpointStore(folder)
+    resumed.sums.update(recorded)
+    with pytest.raises(RunExists, match=f"checkpoint {path} is damaged"):
+        resumed.read("dqn@v1.ckpt")

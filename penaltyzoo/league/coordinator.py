@@ -104,14 +104,19 @@ class League:
     def run(self) -> dict[str, Any]:
         """Play the league to its end (or to an interruption); returns the summary."""
         # locked, and a league folder from its first write: state.json before any trial
-        state = self.folder.open(self._resolved(), _saved_config, lambda: initial_state(
-            self.cfg, self.seed, self.env_kwargs, self.store), _identity)
+        state = self.folder.open(self._resolved(), _saved_config, self._initial, _identity)
         try:
             return self._run(state)
         finally:
             self.folder.close()
 
+    def _initial(self) -> dict[str, Any]:
+        state = initial_state(self.cfg, self.seed, self.env_kwargs, self.store)
+        state["checksums"] = dict(self.store.sums)
+        return state
+
     def _run(self, state: dict[str, Any]) -> dict[str, Any]:
+        self.store.sums.update(state.get("checksums", {}))      # checked on every load
         if state["stage"] == "done" and self.folder.has_summary():
             return self.folder.read_summary()
         self._t0 = time.perf_counter()
@@ -168,6 +173,7 @@ class League:
         the checkpoints nothing refers to any more."""
         data = self.state.to_dict()
         data["wall_seconds"] = data.get("wall_seconds", 0.0) + self._lap()
+        data["checksums"] = self.store.checksums(self.state.checkpoints())
         self.folder.write_state(data)
         self.store.prune(self.state.checkpoints())
 

@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from penaltyzoo.core.files import atomic_write_bytes
+from penaltyzoo.core.files import atomic_write_bytes, sha256_bytes
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
@@ -28,7 +28,7 @@ from penaltyzoo.league.matchmaking import WinRates
 from penaltyzoo.league.ratings import Ratings
 from penaltyzoo.league.tasks import checkpoint_bytes
 from penaltyzoo.play.agent import build_agent
-from penaltyzoo.train.run_folder import RunFolder
+from penaltyzoo.train.run_folder import RunExists, RunFolder
 
 STATE_VERSION = 1
 
@@ -40,23 +40,38 @@ class CheckpointStore:
     def __init__(self, folder: RunFolder) -> None:
         self.folder = folder
         self._cache: dict[str, bytes] = {}
+        self.sums: dict[str, str] = {}    # SHA-256 of each, as state.json records them
 
     def write(self, name: str, data: bytes) -> str:
         atomic_write_bytes(self.folder.checkpoint(name), data)
         self._cache[name] = data
+        self.sums[name] = sha256_bytes(data)
         return name
 
     def read(self, name: str | None) -> bytes | None:
+        """A checkpoint's bytes, checked against the SHA-256 the state recorded for it."""
         if name is None:
             return None
         if name not in self._cache:
-            self._cache[name] = self.folder.checkpoint(name).read_bytes()
+            path = self.folder.checkpoint(name)
+            data = path.read_bytes()
+            want = self.sums.get(name)
+            if want is not None and sha256_bytes(data) != want:
+                raise RunExists(f"checkpoint {path} is damaged: its SHA-256 is not the one "
+                                f"{self.folder.state_path.name} recorded when it was written; "
+                                "the league cannot be resumed from it: choose another --out")
+            self._cache[name] = data
         return self._cache[name]
+
+    def checksums(self, names: set[str | None]) -> dict[str, str]:
+        """The SHA-256 of the checkpoints ``names``, for state.json."""
+        return {n: self.sums[n] for n in sorted(n for n in names if n) if n in self.sums}
 
     def prune(self, keep: set[str | None]) -> None:
         """Delete the checkpoints nothing refers to any more."""
         for name in self.folder.prune_checkpoints(keep):
             self._cache.pop(name, None)
+            self.sums.pop(name, None)
 
 
 @dataclass
