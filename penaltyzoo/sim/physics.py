@@ -28,7 +28,7 @@ import numpy as np
 import pymunk
 
 from penaltyzoo.core.sides import side_of
-from penaltyzoo.sim import catch, kick, referee
+from penaltyzoo.sim import catch, kick, referee, start
 from penaltyzoo.sim.noise import Noise, Uniforms
 from penaltyzoo.sim.presets import Preset
 from penaltyzoo.sim.state import SimState
@@ -131,6 +131,8 @@ class Simulator:
         self._last_dir = (-1.0, 0.0)
         self._post_normal = (1.0, 0.0)
         self.trail: list[tuple[float, float]] = [(self.bx, self.by)]
+        # a shot's angle is measured from the line to the goal centre: 0 from the penalty spot
+        self.shot_bearing = start.place(self) if p.drawn_start else 0.0
 
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
         """Put the ball at ``(x, y)`` moving ``(vx, vy)`` m/cycle, as rcssserver's trainer moves
@@ -175,6 +177,8 @@ class Simulator:
 
     def _kick_accel(self) -> tuple[float, float]:
         angle_deg, power = self.shot
+        if self.shot_bearing:
+            angle_deg += self.shot_bearing
         polar = self.uniform.polar if self.noise.kick else None
         return kick.kick_accel(self.preset, angle_deg, power, self.ball_vel, polar)
 

@@ -19,6 +19,7 @@ from typing import Any
 from penaltyzoo.core.registry import Registry
 from penaltyzoo.sim import kick
 from penaltyzoo.sim.referee import CAPTURE_RULES
+from penaltyzoo.sim.start import START_FIELDS, check_start, has_drawn_start
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,12 @@ class Preset:
     ball_timeout_cycles: int   # the ball untouched this long after the kick: timeout
     max_trial_cycles: int
     stop_speed: float          # slower than this (m/cycle) before the line: stopped
+    # --- where the ball starts (penaltyzoo.sim.start): all 0, the penalty spot, at rest
+    start_distance_min: float = 0.0   # m from the goal centre, uniform over the area ...
+    start_distance_max: float = 0.0   # ... up to this (0: the penalty spot)
+    start_angle_max: float = 0.0      # deg off the goal's normal, to either side
+    start_speed_min: float = 0.0      # m/cycle: the ball already rolling when it is struck,
+    start_speed_max: float = 0.0      # in a uniformly drawn direction (0: at rest)
 
     @property
     def half_goal(self) -> float:
@@ -138,8 +145,19 @@ class Preset:
         accel = math.hypot(*self.dash_accel(power, direction_deg))
         return min(accel / (1.0 - self.player_decay), self.player_speed_max)
 
+    @property
+    def drawn_start(self) -> bool:
+        """Whether the ball's start is drawn per trial rather than the penalty spot."""
+        return has_drawn_start(self)
+
     def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """Every field; the ``start_*`` ones only for a drawn start (a penalty-spot preset
+        reads as it did before they existed)."""
+        d = dataclasses.asdict(self)
+        if not self.drawn_start:
+            for name in START_FIELDS:
+                del d[name]
+        return d
 
 
 # Every number, the server parameter or HFO rule it comes from, and the reference measurement
@@ -251,7 +269,18 @@ SPL = Preset(
 # records say which game they come from (its rules of play are in penaltyzoo/envs/scenarios.py).
 CONTESTED = dataclasses.replace(HFO, name="contested")
 
-PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED)}
+# The general keeper's shots (penaltyzoo/envs/scenarios.py): HFO's physics with the ball drawn
+# over the penalty area, 6 to 20 m from the goal centre and up to 60 degrees off its normal, at
+# rest or rolling at 0.3 to 1 m/cycle (a pass: about 3 to 10 m/s) when it is struck.  On
+# hfo_code's numbers, so that an observation scaled by the penalty distance reads the thesis's
+# penalties as the penalty specialists see them.
+GENERAL = dataclasses.replace(HFO_CODE, name="general", start_distance_min=6.0,
+                              start_distance_max=20.0, start_angle_max=60.0)
+GENERAL_MOVING = dataclasses.replace(GENERAL, name="general_moving", start_speed_min=0.3,
+                                     start_speed_max=1.0)
+
+PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED, GENERAL,
+                                                   GENERAL_MOVING)}
 
 
 def _a_preset(name: str, obj: object) -> Preset:
@@ -271,11 +300,11 @@ _CHOICE_FIELDS = {"capture_rule": CAPTURE_RULES}
 _PROBABILITIES = {"catch_probability", "ball_decay", "player_decay", "side_dash_rate",
                   "back_dash_rate", "parry_restitution", "post_restitution"}
 _MAY_BE_ZERO = {"ball_rand", "player_rand", "kick_rand", "goal_depth", "parry_restitution",
-                "post_restitution", "stop_speed", "catch_probability"}
+                "post_restitution", "stop_speed", "catch_probability", *START_FIELDS}
 # fields with a range of their own (both ends included) rather than "positive"
 _RANGES = {"kicker_bearing": (0.0, 180.0), "dash_angle_step": (0.0, 180.0),
            "min_dash_power": (-math.inf, 0.0), "min_catch_angle": (-180.0, 180.0),
-           "max_catch_angle": (-180.0, 180.0)}
+           "max_catch_angle": (-180.0, 180.0), "start_angle_max": (0.0, 89.0)}
 
 
 def make_preset(preset: str | Preset = "hfo", overrides: Mapping[str, Any] | None = None) -> Preset:
@@ -316,6 +345,7 @@ def validate_preset(p: Preset) -> None:
     if p.min_catch_angle > p.max_catch_angle:
         raise ValueError(f"preset fields min_catch_angle ({p.min_catch_angle!r}) and "
                          f"max_catch_angle ({p.max_catch_angle!r}) must not cross")
+    check_start(p)
 
 
 def _check_field(name: str, value: Any) -> None:
