@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
+from gymnasium import spaces
 
 from penaltyzoo.core.registry import Registry
 
@@ -54,6 +55,9 @@ KEEPER_ACTION_SETS: dict[str, tuple[Action, ...]] = {
 
 
 def _an_action_set(name: str, obj: object) -> tuple[Action, ...]:
+    if isinstance(getattr(obj, "space", None), spaces.Box) and callable(
+            getattr(obj, "action", None)):
+        return obj   # a continuous set (penaltyzoo.envs.continuous_actions): a Box, no table
     actions = tuple(obj) if isinstance(obj, (tuple, list)) else None
     if not actions or not all(isinstance(a, Action) and a.kind in (DASH, CATCH)
                               for a in actions):
@@ -70,7 +74,7 @@ ACTION_SET_REGISTRY: Registry[tuple[Action, ...]] = Registry(
 def keeper_action_set(name: str, stay: bool = False) -> tuple[Action, ...]:
     """The keeper action set ``name``, with a stay (no dash) added if ``stay``."""
     actions = ACTION_SET_REGISTRY.get(name)
-    if stay and STAY not in actions:
+    if stay and isinstance(actions, tuple) and STAY not in actions:
         actions = actions + (STAY,)
     return actions
 

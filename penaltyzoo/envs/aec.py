@@ -31,6 +31,7 @@ from penaltyzoo.envs.actions import (
     keeper_action_set,
     mirror_permutation,
 )
+from penaltyzoo.envs.continuous_actions import is_continuous
 from penaltyzoo.envs.inputs import (
     box_shot,
     check_number,
@@ -56,7 +57,7 @@ class raw_env(AECEnv):
     noise: True/False, or {"ball", "kick", "keeper": bool}.
     keeper_observation ("thesis" | "kinematic") with observation_options (thesis bins).
     keeper_actions ("thesis6" | "thesis6_stay" | "thesis6_catch": the six dashes and a catch at
-    the ball), keeper_stay (add a no-dash action).
+    the ball; "continuous": any dash, Box [power, direction]), keeper_stay (add a no-dash action).
     keeper_reward ("sparse" | "shaped"), outcome_rewards (per outcome), shaping_scale.
     kicker_actions: "box" ([angle_deg, power] in Box) or "aim" (Discrete: kicker_aims points
     across the goal x kicker_powers, kicker_aim_margin from the posts).
@@ -137,9 +138,11 @@ class raw_env(AECEnv):
         self.possible_agents = [KICKER, KEEPER]
         self.observation_spaces = {KICKER: self.kicker_obs.space,
                                    KEEPER: self.keeper_obs.space}
+        table = self.keeper_action_table
+        continuous = is_continuous(table)
         self.action_spaces = {KICKER: kicker_space,
-                              KEEPER: spaces.Discrete(len(self.keeper_action_table))}
-        self.keeper_mirror_action = mirror_permutation(self.keeper_action_table)
+                              KEEPER: table.space if continuous else spaces.Discrete(len(table))}
+        self.keeper_mirror_action = None if continuous else mirror_permutation(table)
 
     # PettingZoo asks for the same space object on every call: these read fixed dicts
     def observation_space(self, agent: str) -> spaces.Space:
@@ -154,6 +157,7 @@ class raw_env(AECEnv):
         preset and the env's configuration."""
         if check_role(role) == "keeper":
             agent, encoder, table = KEEPER, self.keeper_obs, self.keeper_action_table
+            table = () if is_continuous(table) else table
             action_mirror = self.keeper_mirror_action
         else:
             agent, encoder, table = KICKER, self.kicker_obs, self.kicker_action_table
@@ -203,7 +207,9 @@ class raw_env(AECEnv):
             self._kick(action)
             self.agent_selection = KEEPER
             return
-        keeper_action = self.keeper_action_table[self._keeper_index(action)]
+        table = self.keeper_action_table
+        keeper_action = (table.action(action) if is_continuous(table)
+                         else table[self._keeper_index(action)])
         if keeper_action.kind == CATCH:
             ended = self.sim.step_catch(keeper_action.angle)
         else:
