@@ -72,8 +72,8 @@ def test_the_kicker_view_serves_the_bandit_unchanged():
         action = kicker.act(obs, info)
         next_obs, reward, terminated, truncated, info = env.step(action)
         kicker.learn(obs, action, reward, next_obs, terminated, truncated)
-        kicker.end_trial(info["record"])
-        goals.append(info["record"]["outcome"] == "goal")
+        kicker.end_trial(env.unwrapped.last_record)
+        goals.append(env.unwrapped.last_record["outcome"] == "goal")
         obs, info = env.reset(seed=t + 1)
     assert np.mean(goals[-150:]) > 0.75
     angle = env.unwrapped.game.kicker_action_table[kicker.stats()["best_arm"]].angle

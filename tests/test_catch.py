@@ -117,7 +117,7 @@ def test_a_catch_of_a_shot_is_a_save_with_its_crossing_point():
         env.step(stay)
     assert math.dist(env.sim.ball_pos, env.sim.keeper_pos) == pytest.approx(1.15, abs=1e-9)
     env.step(CATCH_INDEX)
-    record = env.infos[penaltyzoo.KEEPER]["record"]
+    record = env.last_record
     assert record["outcome"] == "save" and record["touched"] and record["cycles"] == 9
     assert math.dist(env.sim.ball_pos, env.sim.keeper_pos) == pytest.approx(0.385, abs=1e-12)
     assert record["crossing_y"] == pytest.approx(11.0 * math.tan(th), abs=1e-9)

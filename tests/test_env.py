@@ -122,15 +122,15 @@ def play(e, kick, keeper_actions, seed=None, observe=True):
             seen.append((None if obs is None else obs.copy(), reward, dict(info),
                          terminated, truncated))
         if terminated or truncated:
-            record = info["record"]
+            record = e.unwrapped.last_record
     return seen, record
 
 
 def kicker_reward(e, kick, keeper_actions, seed=None):
     """The kicker's reward at its end-of-trial turn, and the record."""
-    for agent, _, reward, terminated, truncated, info in turns(e, kick, keeper_actions, seed):
+    for agent, _, reward, terminated, truncated, _info in turns(e, kick, keeper_actions, seed):
         if agent == KICKER and (terminated or truncated):
-            return reward, info["record"]
+            return reward, e.unwrapped.last_record
     raise AssertionError("the kicker never saw the end")
 
 
@@ -210,7 +210,8 @@ def test_trial_end_terminates_both_and_they_see_it():
     assert e.terminations == {KICKER: True, KEEPER: True}
     assert e.truncations == {KICKER: False, KEEPER: False}
     assert e.agent_selection == KICKER        # the kicker takes its dead step first
-    assert e.infos[KICKER]["record"]["outcome"] == "save"
+    assert e.unwrapped.last_record["outcome"] == "save"
+    assert e.infos[KICKER]["outcome"] == penaltyzoo.OUTCOMES.index("save")
     e.step(None)
     assert e.agent_selection == KEEPER
     assert e.last()[1] == 500.0

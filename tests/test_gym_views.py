@@ -9,7 +9,7 @@ import gymnasium as gym
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import penaltyzoo  # noqa: F401  (registers the views)
+import penaltyzoo  # (registers the views)
 
 
 def checked(env_id, **kwargs):
@@ -53,10 +53,10 @@ def test_keeper_episode_ends_with_the_record():
         steps += 1
         if terminated or truncated:
             break
-    record = info["record"]
-    assert record["keeper_steps"] == steps
+    record = env.unwrapped.last_record
+    assert record["keeper_steps"] == steps == info["keeper_steps"]
     assert record["keeper_reward"] == pytest.approx(total)
-    assert env.unwrapped.last_record is record or env.unwrapped.last_record == record
+    assert info["keeper_return"] == pytest.approx(total)
     assert total in (-500.0, 0.0, 500.0)           # sparse
 
 
@@ -69,7 +69,7 @@ def test_keeper_view_seeding_replays_the_kicker():
         while not done:
             *_, terminated, truncated, info = env.step(0)
             done = terminated or truncated
-        angles.append(info["record"]["shot_angle_deg"])
+        angles.append(env.unwrapped.last_record["shot_angle_deg"])
     assert angles[0] == angles[1]
     other = set()
     for seed in range(8):
@@ -87,8 +87,10 @@ def test_kicker_episode_is_one_shot(kicker_actions):
         env.reset(seed=seed)
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         assert terminated or truncated
-        assert reward == (1.0 if info["record"]["outcome"] == "goal" else -1.0)
-        outcomes.add(info["record"]["outcome"])
+        outcome = env.unwrapped.last_record["outcome"]
+        assert reward == (1.0 if outcome == "goal" else -1.0)
+        assert info["outcome"] == penaltyzoo.OUTCOMES.index(outcome)
+        outcomes.add(outcome)
     assert outcomes
 
 

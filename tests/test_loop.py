@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import penaltyzoo
-from penaltyzoo import KEEPER, KICKER
+from penaltyzoo import KEEPER, KICKER, OUTCOMES
 from penaltyzoo.play.agent import BaseAgent, build_agent
 from penaltyzoo.play.loop import Step, Trial, TrialHook, play_keeper, play_trial
 from penaltyzoo.play.match import Match
@@ -61,14 +61,14 @@ def test_a_trial_is_played_call_by_call():
         steps.append(step)
     last = steps[-1]
     assert last.done and all(not s.done for s in steps[:-1])
-    assert trial.record is last.info["record"]
+    assert trial.record is env.last_record
     assert trial.record["keeper_steps"] == len(steps)
     assert sum(s.reward for s in steps) == pytest.approx(trial.record["keeper_reward"])
     kicker = trial.kicker_result()
     assert kicker.observation is shot_obs and kicker.action == 3
     assert kicker.reward == trial.record["kicker_reward"] == (
         1.0 if trial.record["outcome"] == "goal" else -1.0)
-    assert kicker.done and kicker.info["record"] is trial.record
+    assert kicker.done and kicker.info["outcome"] == OUTCOMES.index(trial.record["outcome"])
     trial.reset(seed=5)                                 # the next trial
     assert trial.record is None and not trial.done
 
@@ -179,4 +179,5 @@ def test_play_keeper_plays_the_rest_of_a_kicked_trial():
     shot_obs, _ = trial.reset(seed=3)
     obs, info = trial.kick([20.0, 40.0])
     last = play_keeper(trial, keeper, obs, info)
-    assert last.done and trial.done and last.info["record"] is trial.record
+    assert last.done and trial.done and trial.record is env.last_record
+    assert last.info["keeper_return"] == trial.record["keeper_reward"]

@@ -5,7 +5,8 @@ Each ``keeper_0`` step is one simulator cycle.  With ``run_up_cycles = k`` the k
 ``k`` cycles before the ball is struck, and the kicker's chosen shot stays hidden from it until
 the ball moves.  When the trial ends both agents are terminated (or truncated, at ``max_cycles``)
 and each takes one last dead step, kicker first, so each sees its final reward through ``last()``.
-Every trial ends with the flat trial record in ``infos[agent]["record"]``.
+Infos follow :mod:`penaltyzoo.envs.infos` (the same numeric keys every step); the trial's full
+record is ``env.unwrapped.last_record`` once it ends.
 
     >>> import penaltyzoo
     >>> env = penaltyzoo.env(preset="hfo", keeper_reward="shaped")
@@ -28,9 +29,11 @@ from pettingzoo.utils import wrappers
 
 from penaltyzoo.envs.actions import (
     CATCH,
+    Action,
     keeper_action_set,
     mirror_permutation,
 )
+from penaltyzoo.envs.infos import record_numbers, start_info
 from penaltyzoo.envs.inputs import (
     box_shot,
     check_number,
@@ -42,6 +45,7 @@ from penaltyzoo.envs.observations import KickerObservation, make_keeper_observat
 from penaltyzoo.envs.render import Renderer
 from penaltyzoo.envs.rewards import make_keeper_reward
 from penaltyzoo.envs.roles import RoleDescription, check_role
+from penaltyzoo.envs.timing import WAIT, checked_may_wait, kicker_mask, may_wait, with_wait
 from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import Preset, make_preset
 
@@ -86,6 +90,7 @@ class raw_env(AECEnv):
         kicker_actions: str = "box", kicker_aims: int = 9,
         kicker_powers: Sequence[float] = (40.0,), kicker_aim_margin: float | None = None,
         kicker_rewards: Mapping[str, float] | None = None, max_shot_angle: float = 60.0,
+        kicker_may_wait: bool = False,
         # the trial
         run_up_cycles: int = 0, max_cycles: int = 200, centre_half_width: float | None = None,
         render_mode: str | None = None,
@@ -98,8 +103,7 @@ class raw_env(AECEnv):
         self.centre_half_width = (p.goal_width / 6 if centre_half_width is None
                                   else float(centre_half_width))
         check_number("centre_half_width", self.centre_half_width, 0)
-        self.run_up_cycles = int(run_up_cycles)
-        self.max_cycles = int(max_cycles)
+        self.run_up_cycles, self.max_cycles = int(run_up_cycles), int(max_cycles)
         self.render_mode = render_mode
 
         self.sim = Simulator(p, noise)
@@ -108,12 +112,9 @@ class raw_env(AECEnv):
         self.kicker_obs = KickerObservation(p, self.run_up_cycles)
         self.keeper_action_table = keeper_action_set(keeper_actions, keeper_stay)
         self.reward_fn = make_keeper_reward(keeper_reward, outcome_rewards, shaping_scale)
-        self.kicker_rewards = {"goal": 1.0, "other": -1.0, **dict(kicker_rewards or {})}
-        if set(self.kicker_rewards) - {"goal", "other"}:
-            raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
-        self.kicker_mode = kicker_actions
-        self.kicker_action_table, kicker_space = kicker_actions_of(
-            p, kicker_actions, kicker_aims, kicker_powers, kicker_aim_margin, max_shot_angle)
+        kicker_space = self._set_kicker(kicker_actions, kicker_aims, kicker_powers,
+                                        kicker_aim_margin, kicker_rewards, max_shot_angle,
+                                        kicker_may_wait)
         # the env's options as given (the record of what was played; configs compare them)
         self.config = {
             "preset": p.name, "preset_overrides": dict(preset_overrides or {}),
@@ -128,10 +129,29 @@ class raw_env(AECEnv):
             "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
             "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
         }
+        if self.kicker_may_wait:    # only when set, so the configs of older runs still match
+            self.config["kicker_may_wait"] = True
         self._set_spaces(kicker_space)
         self._renderer = None
         self.np_random, _ = seeding.np_random(None)
         self.agents: list[str] = []
+        self.last_record: dict[str, Any] | None = None   # the latest ended trial's record
+
+    def _set_kicker(self, kicker_actions: str, aims: int, powers: Sequence[float],
+                    aim_margin: float | None, rewards: Mapping[str, float] | None,
+                    max_shot_angle: float, may_wait: bool) -> spaces.Space:
+        """The kicker's rewards, action table and timing; returns its action space."""
+        self.kicker_rewards = {"goal": 1.0, "other": -1.0, **dict(rewards or {})}
+        if set(self.kicker_rewards) - {"goal", "other"}:
+            raise ValueError("kicker_rewards takes the keys 'goal' and 'other' only")
+        self.kicker_mode = kicker_actions
+        self.kicker_action_table, space = kicker_actions_of(
+            self.preset, kicker_actions, aims, powers, aim_margin, max_shot_angle)
+        self.kicker_may_wait = checked_may_wait(may_wait, kicker_actions)
+        if self.kicker_may_wait:
+            self.kicker_action_table = with_wait(self.kicker_action_table)
+            space = spaces.Discrete(len(self.kicker_action_table))
+        return space
 
     def _set_spaces(self, kicker_space: spaces.Space) -> None:
         self.possible_agents = [KICKER, KEEPER]
@@ -176,10 +196,11 @@ class raw_env(AECEnv):
         self.terminations = {a: False for a in self.agents}
         self.truncations = {a: False for a in self.agents}
         self._state = self.sim.state()
-        self.infos = {a: {"cycle": 0, "kicked": False, "state": self._state}
-                      for a in self.agents}
+        self.infos = {a: start_info(self._state) for a in self.agents}
         self.agent_selection = KICKER
         self._shot_taken = False
+        if self.kicker_may_wait:
+            self.infos[KICKER]["action_mask"] = self.kicker_mask()
         self._keeper_steps = 0
         self._keeper_return = 0.0
         self._kicker_return = 0.0
@@ -200,10 +221,56 @@ class raw_env(AECEnv):
             return
         self._cumulative_rewards[agent] = 0.0
         if agent == KICKER:
-            self._kick(action)
+            self.kicker_step(action)
             self.agent_selection = KEEPER
             return
-        keeper_action = self.keeper_action_table[self._keeper_index(action)]
+        self.cycle_step(self.keeper_action_table[self._keeper_index(action)])
+
+    # The two halves of a step.  ``step`` takes turns through them; the parallel env
+    # (envs/parallel.py), where both agents act every cycle, calls them itself.
+    def kicker_step(self, action: Any) -> None:
+        """The kicker's turn: its shot (an index into its action table, or a Box
+        ``[angle_deg, power]``), or, with ``kicker_may_wait``, the wait (``timing.WAIT``)."""
+        if self.kicker_mode == "aim":
+            index = discrete_index(action, len(self.kicker_action_table), "kicker action",
+                                   "kicker_actions 'aim'")
+            shot = self.kicker_action_table[index]
+            if shot.kind == WAIT.kind:
+                if not self._kicker_may_wait_now():
+                    raise ValueError(
+                        f"kicker action {index} is the wait, which is masked now: the kicker "
+                        f"must shoot by cycle run_up_cycles={self.run_up_cycles}")
+            else:
+                self._shoot(shot.angle, shot.power)
+        else:
+            self._shoot(*box_shot(action, self.action_spaces[KICKER]))
+        self.rewards = {a: 0.0 for a in self.agents}
+        self._accumulate_rewards()
+
+    def _shoot(self, angle: float, power: float) -> None:
+        # a kicker that may wait shoots now; one that may not shoots at once, struck after the
+        # run-up
+        at_cycle = self.sim.cycle if self.kicker_may_wait else self.run_up_cycles
+        self.sim.set_shot(angle, power, at_cycle=at_cycle)
+        self._shot_taken = True
+        info = self.infos[KICKER]
+        info["shot_taken"] = True
+        if self.kicker_may_wait:
+            info["action_mask"] = self.kicker_mask()
+
+    def _kicker_may_wait_now(self) -> bool:
+        return may_wait(self.kicker_may_wait, self._shot_taken, self.sim.cycle,
+                        self.run_up_cycles)
+
+    def kicker_mask(self) -> np.ndarray:
+        """The kicker's action mask now (``kicker_may_wait``: its shots until it shoots, the
+        wait until cycle ``run_up_cycles``)."""
+        n = len(self.kicker_action_table)
+        return kicker_mask(n, n - 1, self._shot_taken, self._kicker_may_wait_now())
+
+    def cycle_step(self, keeper_action: Action) -> None:
+        """One simulator cycle with the keeper taking ``keeper_action`` (an entry of its table,
+        or ``actions.STAY``, the no-dash): physics, rewards, infos and, at the end, the record."""
         if keeper_action.kind == CATCH:
             ended = self.sim.step_catch(keeper_action.angle)
         else:
@@ -220,6 +287,7 @@ class raw_env(AECEnv):
         info = self.infos[KEEPER]
         info["cycle"] = self.sim.cycle
         info["kicked"] = self.sim.kicked
+        info["shot_taken"] = self._shot_taken
         info["state"] = self._state
         if outcome is not None:
             kicker_r = self.kicker_rewards["goal" if outcome == "goal" else "other"]
@@ -228,23 +296,39 @@ class raw_env(AECEnv):
             self._finish(truncated)
         else:
             self.rewards[KICKER] = 0.0
+            if not self._shot_taken:
+                self._kicker_turn()
         self._accumulate_rewards()
         if self.render_mode == "human":
             self.render()
+
+    def _kicker_turn(self) -> None:
+        """A kicker that may wait and has not shot acts again, seeing this cycle."""
+        self.agent_selection = KICKER
+        info = self.infos[KICKER]
+        info["cycle"] = self.sim.cycle
+        info["kicked"] = self.sim.kicked
+        info["state"] = self._state
+        info["action_mask"] = self.kicker_mask()
 
     def _finish(self, truncated: bool) -> None:
         record = self.sim.record(self.centre_half_width, truncated)
         record["keeper_reward"] = self._keeper_return
         record["kicker_reward"] = self._kicker_return
         record["keeper_steps"] = self._keeper_steps
+        self.last_record = record
+        numbers = record_numbers(record)
         for a in self.agents:
             if truncated:
                 self.truncations[a] = True
             else:
                 self.terminations[a] = True
-            self.infos[a] = {"cycle": self.sim.cycle, "kicked": self.sim.kicked,
-                             "state": self._state, "outcome": record["outcome"],
-                             "record": record}
+            info = self.infos[a]
+            info["cycle"] = self.sim.cycle
+            info["kicked"] = self.sim.kicked
+            info["shot_taken"] = self._shot_taken
+            info["state"] = self._state
+            info.update(numbers)
         self.agent_selection = KICKER
 
     def _keeper_index(self, action: Any) -> int:
@@ -253,19 +337,6 @@ class raw_env(AECEnv):
             return int(action)
         return discrete_index(action, n, "keeper action",
                               f"keeper_actions {self.config['keeper_actions']!r}")
-
-    def _kick(self, action: Any) -> None:
-        if self.kicker_mode == "aim":
-            index = discrete_index(action, len(self.kicker_action_table), "kicker action",
-                                   "kicker_actions 'aim'")
-            shot = self.kicker_action_table[index]
-            angle, power = shot.angle, shot.power
-        else:
-            angle, power = box_shot(action, self.action_spaces[KICKER])
-        self.sim.set_shot(angle, power, at_cycle=self.run_up_cycles)
-        self._shot_taken = True
-        self.rewards = {a: 0.0 for a in self.agents}
-        self._accumulate_rewards()
 
     # ------------------------------------------------------------------ render
     def render(self) -> np.ndarray | None:

@@ -38,7 +38,7 @@ __all__ = ["Step", "Trial", "TrialHook", "play_keeper", "play_trial"]
 
 class Step(NamedTuple):
     """One transition of a role, in the order of its ``learn`` arguments, and the env's info
-    after it (the keeper's info carries ``record`` once the trial is over)."""
+    after it (:mod:`penaltyzoo.envs.infos`; the record itself is the trial's ``record``)."""
 
     observation: np.ndarray
     action: Any
@@ -89,6 +89,10 @@ class Trial:
                 raise TypeError(f"trial hook {hook!r} has no {', '.join(missing)}; subclass "
                                 "penaltyzoo.play.loop.TrialHook")
         self.env: raw_env = env.unwrapped
+        if self.env.kicker_may_wait:
+            raise ValueError("a trial plays a kicker that shoots once, at once; a kicker that "
+                             "may wait (kicker_may_wait=True) plays in the AEC env's own loop "
+                             "or in penaltyzoo.parallel_env()")
         self.hooks = tuple(hooks)
         self.record: dict[str, Any] | None = None
         self._stage = "new"
@@ -137,7 +141,7 @@ class Trial:
                 hook.on_step(self, step)
         if terminated or truncated:
             self._stage = "over"
-            self.record = step.info["record"]
+            self.record = env.last_record
             for hook in self.hooks:
                 hook.on_end(self, self.record)
         return step

@@ -27,6 +27,7 @@ import gymnasium as gym
 from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.core.pool import process_pool
 from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.infos import outcome_name
 from penaltyzoo.play import gym_views  # noqa: F401  (registers penaltyzoo/Keeper-v0)
 
 SB3_VARIANTS: dict[str, dict[str, Any]] = {
@@ -86,7 +87,7 @@ def _make_callback(base: type, budget_trials: int, streak: int) -> Any:
                     continue
                 self.trials += 1
                 # "save" only, as our promotion rule counts by default (a parry is no save)
-                self.run = self.run + 1 if info["record"]["outcome"] == "save" else 0
+                self.run = self.run + 1 if outcome_name(info) == "save" else 0
                 if self.run >= streak and self.trials_to_criterion is None:
                     self.trials_to_criterion = self.trials
             return self.trials_to_criterion is None and self.trials < budget_trials
@@ -107,7 +108,7 @@ def _evaluate(model: Any, env_kwargs: dict[str, Any], seed: int, trials: int) ->
                 obs, _, terminated, truncated, info = env.step(int(action))
                 if terminated or truncated:
                     break
-            outcome = info["record"]["outcome"]
+            outcome = outcome_name(info)
             counts[outcome] = counts.get(outcome, 0) + 1
             obs, _ = env.reset()
     finally:
