@@ -236,7 +236,7 @@ class raw_env(AECEnv):
                                    "kicker_actions 'aim'")
             shot = self.kicker_action_table[index]
             if shot.kind == WAIT.kind:
-                if not self._kicker_may_wait_now():
+                if not self.kicker_may_wait_now():
                     raise ValueError(
                         f"kicker action {index} is the wait, which is masked now: the kicker "
                         f"must shoot by cycle run_up_cycles={self.run_up_cycles}")
@@ -258,7 +258,19 @@ class raw_env(AECEnv):
         if self.kicker_may_wait:
             info["action_mask"] = self.kicker_mask()
 
-    def _kicker_may_wait_now(self) -> bool:
+    @property
+    def shot_taken(self) -> bool:
+        """Whether the kicker has chosen its shot this trial."""
+        return self._shot_taken
+
+    @property
+    def sim_state(self) -> Any:
+        """The simulator's :class:`~penaltyzoo.sim.state.SimState` at the end of the last cycle."""
+        return self._state
+
+    def kicker_may_wait_now(self) -> bool:
+        """Whether the kicker may take the wait this cycle (``kicker_may_wait``, not yet shot,
+        before cycle ``run_up_cycles``)."""
         return may_wait(self.kicker_may_wait, self._shot_taken, self.sim.cycle,
                         self.run_up_cycles)
 
@@ -266,7 +278,7 @@ class raw_env(AECEnv):
         """The kicker's action mask now (``kicker_may_wait``: its shots until it shoots, the
         wait until cycle ``run_up_cycles``)."""
         n = len(self.kicker_action_table)
-        return kicker_mask(n, n - 1, self._shot_taken, self._kicker_may_wait_now())
+        return kicker_mask(n, n - 1, self._shot_taken, self.kicker_may_wait_now())
 
     def cycle_step(self, keeper_action: Action) -> None:
         """One simulator cycle with the keeper taking ``keeper_action`` (an entry of its table,
