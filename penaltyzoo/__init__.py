@@ -6,8 +6,9 @@ Parallel env where both agents act every cycle (``pettingzoo.make("parallel",
 "penaltyzoo/Penalty-v0")``; ``aec_env()`` is it as an every-cycle AEC env);
 ``gymnasium.make("penaltyzoo/Keeper-v0")`` and ``"penaltyzoo/Kicker-v0"`` are the single-agent
 views; :func:`build_agent` and :class:`Match` play any keeper against any kicker.  The package
-is layered, one folder a layer, imports only going down: ``sim`` < ``envs`` < ``play`` < ``train`` < ``league`` <
-``studies`` < ``cli``, with ``core`` and ``analysis`` leaves any layer may use.  See the README.
+is layered, one folder a layer, imports only going down: ``sim`` < ``envs`` < ``play`` <
+``train`` < ``league`` < ``studies`` < ``cli``, with ``core`` and ``analysis`` leaves any layer
+may use.  See the README.
 """
 
 from __future__ import annotations
