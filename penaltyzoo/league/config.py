@@ -133,6 +133,7 @@ class Run(_Strict):
     max_retries: int = Field(3, ge=0)             # re-runs of a task whose worker died
     summary_every: int = Field(1, ge=1)           # generations between printed summaries
     flush_every: int = Field(2000, ge=1)          # trial records between Parquet parts
+    tensorboard: bool = True                      # curves in RUN_DIR/tensorboard
 
 
 class Report(_Strict):

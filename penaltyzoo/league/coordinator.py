@@ -47,6 +47,7 @@ from typing import Any
 
 from penaltyzoo.league.backends import Backend, make_backend
 from penaltyzoo.league.config import LeagueConfig, load_league_config
+from penaltyzoo.league.curves import league_board
 from penaltyzoo.league.generation import MatchIds, Planner
 from penaltyzoo.league.metrics import summarise
 from penaltyzoo.league.progress import league_bar, show_progress
@@ -56,6 +57,7 @@ from penaltyzoo.league.tasks import Task, run_task
 from penaltyzoo.play.records import RecordWriter, truncate_records
 from penaltyzoo.train.config import config_to_dict
 from penaltyzoo.train.run_folder import RunFolder, StopFlag, comparable
+from penaltyzoo.train.tensorboard import Board
 
 FINAL_PHASE = "final"
 
@@ -80,8 +82,8 @@ class League:
 
     def __init__(self, cfg: LeagueConfig, run_dir: str | Path, seed: int | None = None,
                  progress: bool = True, command: str = "", backend: Backend | None = None,
-                 stop_after: int | None = None, echo: Callable[[str], None] | None = None
-                 ) -> None:
+                 stop_after: int | None = None, echo: Callable[[str], None] | None = None,
+                 tensorboard: bool = True) -> None:
         self.cfg = cfg
         self.seed = cfg.seed if seed is None else int(seed)
         self.dir = Path(run_dir)
@@ -90,6 +92,7 @@ class League:
         self.backend = backend
         self.stop_after = stop_after          # stop (as if interrupted) after this many gens
         self.echo = echo
+        self.tensorboard = tensorboard and cfg.run.tensorboard    # curves (train/tensorboard.py)
         self.env_kwargs = cfg.resolved_env()
         self.folder = RunFolder(self.dir, "league", "league", STATE_VERSION, kind="league")
         self.store = CheckpointStore(self.folder)
@@ -107,6 +110,7 @@ class League:
         if state is not None and state["stage"] == "done" and self.folder.has_summary():
             return self.folder.read_summary()
         self._t0 = time.perf_counter()
+        resumed = state is not None
         if state is None:
             state = initial_state(self.cfg, self.seed, self.env_kwargs, self.store)
             self.folder.write_state(state)
@@ -120,6 +124,7 @@ class League:
         self.writer = RecordWriter(self.dir, self.cfg.run.flush_every)
         self.results = Results(self.state, self.writer, self.dir.name, self.store)
         bar = league_bar(self.progress, self.cfg, state)
+        self.board = Board(self.dir, self.tensorboard, state["generation"] if resumed else None)
         try:
             if not self._play(backend, bar):
                 return self._interrupted()
@@ -131,6 +136,7 @@ class League:
             return summary
         finally:
             self.writer.close()
+            self.board.close()
             if bar is not None:
                 bar.close()
             if own_backend:
@@ -150,6 +156,7 @@ class League:
                 played += 1
                 self._commit()
                 show_progress(bar, self.state.data, self.cfg, self.echo)
+                league_board(self.board, self.state.data, self.cfg)
         return True
 
     def _commit(self) -> None:

@@ -117,6 +117,7 @@ class Evaluation(_Strict):
 class RunSettings(_Strict):
     checkpoint_every: int = Field(250, ge=1)   # trials between checkpoints
     flush_every: int = Field(200, ge=1)        # trials between Parquet parts
+    tensorboard: bool = True                   # curves in RUN_DIR/tensorboard
 
 
 class Config(_Strict):

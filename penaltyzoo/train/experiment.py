@@ -24,15 +24,15 @@ from penaltyzoo.train.run import TrainingRun
 
 
 def _run_one(config_path: str, seed: int, run_dir: str, max_trials: int | None,
-             command: str) -> dict[str, Any]:
+             command: str, tensorboard: bool = True) -> dict[str, Any]:
     cfg = load_config(config_path, {"seed": seed})
     return TrainingRun(cfg, run_dir, progress=False, max_trials=max_trials,
-                       command=command).run()
+                       command=command, tensorboard=tensorboard).run()
 
 
 def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
              max_trials: int | None = None, command: str = "", progress: bool = True,
-             desc: str = "runs") -> list[dict[str, Any]]:
+             desc: str = "runs", tensorboard: bool = True) -> list[dict[str, Any]]:
     """Train each ``(config_path, seed, run_dir)``, in parallel processes (spawned, one torch
     thread each: :mod:`penaltyzoo.core.pool`); summaries in order.  A run's result depends only
     on its config and seed, so the pool gives what one process would.
@@ -50,12 +50,13 @@ def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
         if workers == 1:
             single_threaded()
             for i, (path, seed, run_dir) in enumerate(jobs):
-                results[i] = _run_one(path, seed, run_dir, max_trials, command)
+                results[i] = _run_one(path, seed, run_dir, max_trials, command, tensorboard)
                 if bar is not None:
                     bar.update(1)
         else:
             with process_pool(workers, single_threaded) as pool:
-                futures = {pool.submit(_run_one, path, seed, run_dir, max_trials, command): i
+                futures = {pool.submit(_run_one, path, seed, run_dir, max_trials, command,
+                                       tensorboard): i
                            for i, (path, seed, run_dir) in enumerate(jobs)}
                 for fut in as_completed(futures):
                     results[futures[fut]] = fut.result()
@@ -69,13 +70,15 @@ def run_jobs(jobs: Sequence[tuple[str, int, str]], workers: int | None = None,
 
 def run_experiment(config_path: str | Path, seeds: Sequence[int], out_root: str | Path,
                    workers: int | None = None, max_trials: int | None = None,
-                   command: str = "", progress: bool = True) -> dict[str, Any]:
+                   command: str = "", progress: bool = True, tensorboard: bool = True
+                   ) -> dict[str, Any]:
     """Train ``config_path`` once per seed; returns (and writes) the aggregate."""
     cfg = load_config(config_path)
     out = Path(out_root) / cfg.name
     out.mkdir(parents=True, exist_ok=True)
     jobs = [(str(config_path), s, str(out / f"seed{s}")) for s in seeds]
-    summaries = run_jobs(jobs, workers, max_trials, command, progress, desc=cfg.name)
+    summaries = run_jobs(jobs, workers, max_trials, command, progress, desc=cfg.name,
+                         tensorboard=tensorboard)
     agg = aggregate(cfg, summaries)
     agg["seeds"] = list(seeds)
     agg["command"] = command

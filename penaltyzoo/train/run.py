@@ -34,6 +34,7 @@ from penaltyzoo.train.hooks import phase_hook
 from penaltyzoo.train.progress import progress_bar, tick
 from penaltyzoo.train.run_folder import RunExists, RunFolder, StopFlag, checkpoint_name
 from penaltyzoo.train.summary import EVAL_PHASE, summarise
+from penaltyzoo.train.tensorboard import Board, TrialCurves
 
 __all__ = ["EVAL_PHASE", "STATE_VERSION", "RunExists", "TrainingRun", "default_run_dir"]
 
@@ -60,7 +61,7 @@ class TrainingRun:
 
     def __init__(self, cfg: Config, run_dir: str | Path, seed: int | None = None,
                  progress: bool = True, max_trials: int | None = None, command: str = "",
-                 stop_after: int | None = None) -> None:
+                 stop_after: int | None = None, tensorboard: bool = True) -> None:
         self.cfg = cfg
         self.seed = cfg.seed if seed is None else int(seed)
         self.dir = Path(run_dir)
@@ -68,6 +69,7 @@ class TrainingRun:
         self.max_trials = max_trials          # cap on every phase's budget (smoke runs)
         self.command = command
         self.stop_after = stop_after          # stop (as if interrupted) after this many trials
+        self.tensorboard = tensorboard and cfg.run.tensorboard    # curves (train/tensorboard.py)
         self.folder = RunFolder(self.dir, "run", "train", STATE_VERSION)
 
     def _resolved(self) -> dict[str, Any]:
@@ -84,12 +86,14 @@ class TrainingRun:
         self.env = raw_env(**cfg.env)
         self.keeper = build_agent(cfg.keeper.spec, "keeper", self.env,
                                   derive_seed(self.seed, "keeper"), **cfg.keeper.args)
+        resumed = state is not None
         if state is None:
             state = new_state()
         else:
             self._restore(state)
         self.state = state
         self.writer = RecordWriter(self.dir, cfg.run.flush_every)
+        self.board = Board(self.dir, self.tensorboard, state["trial"] if resumed else None)
         self._t0 = time.perf_counter()
         self._since_start = 0
         try:
@@ -101,6 +105,7 @@ class TrainingRun:
                     return self._interrupted()
         finally:
             self.writer.close()
+            self.board.close()
         return self._finish()
 
     def _restore(self, state: dict[str, Any]) -> None:
@@ -187,7 +192,8 @@ class TrainingRun:
         phase = cfg.phases[i]
         promoter = Promoter(phase, PhaseProgress.from_dict(state["phases"][i]))
         kicker = self._kicker_for("train", i)
-        match = Match(self.env, self.keeper, kicker)
+        match = self._match(kicker, "trial", 100)
+        self.board.scalar("phase/index", i, state["trial"])
         budget = phase.max_trials if self.max_trials is None else min(
             phase.max_trials, self.max_trials)
         promoter.phase = phase.model_copy(update={"max_trials": budget})
@@ -211,7 +217,14 @@ class TrainingRun:
             if bar is not None:
                 bar.close()
         state["phases"][i] = promoter.progress.as_dict()
+        self.board.scalar("phase/promoted", 0 if state["phases"][i]["failed"] else 1,
+                          state["trial"])
         return True
+
+    def _match(self, kicker: Agent, curves: str, window: int) -> Match:
+        """The keeper against ``kicker``, each trial's curves on the board under ``curves``."""
+        hook = TrialCurves(self.board, lambda: self.state["trial"], self.keeper, curves, window)
+        return Match(self.env, self.keeper, kicker, hooks=[hook])
 
     def _rewind(self, trial: int) -> None:
         """Forget trials played since ``trial`` (an interrupted probe is played again)."""
@@ -225,7 +238,7 @@ class TrainingRun:
         state, n = self.state, self.cfg.evaluation.trials
         self.keeper.train(False)
         kicker = self._kicker_for("eval", 0)
-        match = Match(self.env, self.keeper, kicker)
+        match = self._match(kicker, "eval", max(n, 1))
         bar = progress_bar(self.progress_bar, "evaluation", n, state["eval_trials"])
         recent: deque = deque(maxlen=100)
         try:

@@ -45,18 +45,21 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-trials", type=int, default=1500, help="training budget (default 1500)")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-tensorboard", action="store_true",
+                   help="no TensorBoard curves in the run folder")
 
 
 def run(args: argparse.Namespace) -> int:
     return run_demo(Path(args.out), seed=args.seed, max_trials=args.max_trials,
-                    progress=not args.no_progress, command=command_line())
+                    progress=not args.no_progress, command=command_line(),
+                    tensorboard=not args.no_tensorboard)
 
 
 def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = True,
-             command: str = "penaltyzoo demo") -> int:
+             command: str = "penaltyzoo demo", tensorboard: bool = True) -> int:
     cfg = parse_config({**DEMO_CONFIG, "seed": seed})
     training = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
-                           command=command)
+                           command=command, tensorboard=tensorboard)
     summary = training.run()
     print_summary(summary)
     if summary.get("status") == "interrupted":

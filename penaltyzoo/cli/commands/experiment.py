@@ -18,6 +18,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, help="processes (default: one per core)")
     p.add_argument("--max-trials", type=int, help="cap every phase's budget")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-tensorboard", action="store_true",
+                   help="no TensorBoard curves in the run folder (config: [run] tensorboard)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -25,7 +27,8 @@ def run(args: argparse.Namespace) -> int:
     for config in args.configs:
         agg = run_experiment(config, seeds, args.out, workers=args.workers,
                              max_trials=args.max_trials, command=command_line(),
-                             progress=not args.no_progress)
+                             progress=not args.no_progress,
+                             tensorboard=not args.no_tensorboard)
         lo, hi = max(agg["accuracy_ci95"][0], 0.0), min(agg["accuracy_ci95"][1], 1.0)
         print(f"{agg['config']}: {agg['runs']} runs, {agg['failures']} failed; accuracy "
               f"{agg['accuracy_mean']:.3f} [{lo:.3f}, {hi:.3f}]; median trials "

@@ -28,6 +28,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--report", type=Path, metavar="DIR",
                    help="also write DIR/league.md and its figures when the league ends")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-tensorboard", action="store_true",
+                   help="no TensorBoard curves in the run folder (config: [run] tensorboard)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -41,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_league_config(args.config, overrides)
     out = args.out or default_league_dir(cfg, cfg.seed, args.runs)
     summary = League(cfg, out, progress=not args.no_progress, command=command_line(),
-                     echo=print).run()
+                     echo=print, tensorboard=not args.no_tensorboard).run()
     if summary.get("status") == "interrupted":
         print(f"interrupted after generation {summary['generation']}; resume with: "
               f"{summary['resume']}")

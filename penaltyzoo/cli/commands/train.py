@@ -17,6 +17,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--runs", type=Path, default=Path("runs"), help="root of run folders")
     p.add_argument("--max-trials", type=int, help="cap every phase's trial budget (smoke runs)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument("--no-tensorboard", action="store_true",
+                   help="no TensorBoard curves in the run folder (config: [run] tensorboard)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -24,6 +26,6 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_config(args.config, overrides)
     out = args.out or default_run_dir(cfg, cfg.seed, args.runs)
     summary = TrainingRun(cfg, out, progress=not args.no_progress, max_trials=args.max_trials,
-                          command=command_line()).run()
+                          command=command_line(), tensorboard=not args.no_tensorboard).run()
     print_summary(summary)
     return 0 if summary.get("status") in ("passed", "failed") else 130
