@@ -22,10 +22,10 @@ leagues (step: the generation)     ``league/value`` (the Nash save rate of the l
 =================================  ==========================================================
 
 A training run's step is the trial's index in its records (``trial``, from 0), so a curve lines
-up with the records.  Experiments are sets of training runs, each with its own folder and curves.  The curves are
-derived data: the records and ``state.json`` stay the truth.  On resume the board is told to drop
-what an interrupted run wrote past its last checkpoint (TensorBoard's session-start purge), so the
-curves replay exactly the trials the records keep.
+up with the records.  Experiments are sets of training runs, each with its own folder and
+curves.  The curves are derived data: the records and ``state.json`` stay the truth.  On resume
+the board is told to drop what an interrupted run wrote past its last checkpoint
+(TensorBoard's session-start purge), so the curves replay exactly the trials the records keep.
 """
 
 from __future__ import annotations
