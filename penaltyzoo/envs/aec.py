@@ -41,6 +41,7 @@ from penaltyzoo.envs.inputs import (
     discrete_index,
     kicker_actions_of,
 )
+from penaltyzoo.envs.manual import MANUAL
 from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
 from penaltyzoo.envs.render import Renderer
 from penaltyzoo.envs.rewards import make_keeper_reward
@@ -54,19 +55,8 @@ _PLAIN_INTS = (int, np.int64)
 
 
 class raw_env(AECEnv):
-    """The penalty game.  Keyword arguments (all validated, each error names its argument):
-
-    preset, preset_overrides: the physics (``hfo``, ``hfo_code``, ``spl``, or a ``Preset``).
-    noise: True/False, or {"ball", "kick", "keeper": bool}.
-    keeper_observation ("thesis" | "kinematic") with observation_options (thesis bins).
-    keeper_actions ("thesis6" | "thesis6_stay" | "thesis6_catch": the six dashes and a catch at
-    the ball), keeper_stay (add a no-dash action).
-    keeper_reward ("sparse" | "shaped"), outcome_rewards (per outcome), shaping_scale.
-    kicker_actions: "box" ([angle_deg, power] in Box) or "aim" (Discrete: kicker_aims points
-    across the goal x kicker_powers, kicker_aim_margin from the posts).
-    kicker_rewards: {"goal": 1, "other": -1} by default.  max_shot_angle bounds the Box angle.
-    run_up_cycles, max_cycles, centre_half_width (for the record's side), render_mode.
-    """
+    # the env's manual (PettingZoo style: spaces, rewards, start, end, arguments, versions)
+    __doc__ = MANUAL
 
     metadata = {
         "name": "penaltyzoo/Penalty-v0",

@@ -54,6 +54,7 @@ from penaltyzoo.envs.actions import STAY, Action
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.envs.homogeneous import HomogeneousSpaces
 from penaltyzoo.envs.inputs import discrete_index
+from penaltyzoo.envs.manual import MANUAL
 from penaltyzoo.envs.timing import kicker_mask
 
 MASK_PLACES = ("observation", "info", "none")
@@ -68,7 +69,8 @@ def _choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
 
 
 class PenaltyParallelEnv(ParallelEnv):
-    """The penalty game with both agents acting every cycle (see the module's docstring)."""
+    # the env's manual; this module's docstring has the Parallel API's details
+    __doc__ = MANUAL
 
     metadata = {
         "name": "penaltyzoo/Penalty-v0",
