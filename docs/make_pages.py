@@ -1,0 +1,164 @@
+"""Writes docs/envs/*.md, one page per environment and scenario, each with a GIF the package
+renders (docs/envs/img/*.gif).  The text comes from the code (the env's manual,
+penaltyzoo/envs/manual.py; the Parallel API's module docstring; each scenario's arguments), so
+rerun this after changing them:
+
+    python docs/make_pages.py            # needs the render extra (pygame-ce, Pillow)
+    python docs/make_pages.py --no-gifs  # the pages only
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import penaltyzoo
+from penaltyzoo import KEEPER, KICKER, build_agent
+from penaltyzoo.envs import parallel as parallel_module
+from penaltyzoo.envs import scenarios as scenarios_module
+from penaltyzoo.envs.manual import MANUAL
+from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, SCENARIOS, scenario_env
+from penaltyzoo.play import gym_views
+from penaltyzoo.play.frames import play_frames, save_frames
+
+OUT = Path(__file__).resolve().parent / "envs"
+SEED = 0
+TRIALS = 3
+COMMAND = "python docs/make_pages.py"
+
+
+def rst_to_markdown(text: str) -> str:
+    """The docstrings' reStructuredText, as far as they use it, in Markdown: section titles,
+    simple tables (as preformatted blocks), literals and bullets."""
+    lines = text.strip("\n").splitlines()
+    out: list[str] = []
+    in_table = False
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        nxt = lines[i + 1] if i + 1 < len(lines) else ""
+        if re.fullmatch(r"-{3,}", nxt) and line.strip() and not in_table:
+            out += [f"## {line.strip()}", ""]
+            i += 2
+            continue
+        if re.fullmatch(r"=+( +=+)+", line.strip()):
+            # a simple table's border: open or close a preformatted block
+            if not in_table:
+                out.append("```text")
+                in_table = True
+            elif not (nxt and not re.fullmatch(r"=+( +=+)+", nxt.strip())
+                      and _table_continues(lines, i)):
+                out.append(line)
+                out.append("```")
+                in_table = False
+                i += 1
+                continue
+        out.append(line if in_table else re.sub(r":(mod|func|class|data|meth):", "",
+                                                 line.replace("``", "`")))
+        i += 1
+    return "\n".join(out) + "\n"
+
+
+def _table_continues(lines: list[str], i: int) -> bool:
+    """Whether the border at ``i`` is a header rule (another border follows before a blank)."""
+    for line in lines[i + 1:]:
+        if not line.strip():
+            return False
+        if re.fullmatch(r"=+( +=+)+", line.strip()):
+            return True
+    return False
+
+
+def _gif(frames: list[list[np.ndarray]], name: str, fps: int) -> str:
+    path = save_frames(frames, OUT / "img" / f"{name}.gif", fps=fps)
+    return f"![{name}](img/{path.name})"
+
+
+def gif_aec(env_kwargs: dict, name: str, kicker: str = "spread") -> str:
+    env = penaltyzoo.raw_env(render_mode="rgb_array", **env_kwargs)
+    keeper = build_agent("oracle", "keeper", env, 0)
+    shooter = build_agent(kicker, "kicker", env, 0)
+    frames, _ = play_frames(env, keeper, shooter, TRIALS, SEED)
+    return _gif(frames, name, env.metadata["render_fps"])
+
+
+def gif_parallel(env_kwargs: dict, name: str) -> str:
+    """Both agents every cycle, each drawing uniformly among its valid actions."""
+    env = penaltyzoo.parallel_env(render_mode="rgb_array", **env_kwargs)
+    rng = np.random.default_rng(SEED)
+    frames = []
+    for t in range(TRIALS):
+        _, infos = env.reset(seed=SEED + t)
+        trial = [env.render()]
+        while env.agents:
+            acts = {a: int(rng.choice(np.flatnonzero(infos[a]["action_mask"])))
+                    for a in env.agents}
+            _, _, _, _, infos = env.step(acts)
+            trial.append(env.render())
+        frames.append(trial)
+    return _gif(frames, name, env.metadata["render_fps"])
+
+
+def gif_keeper_view(name: str) -> str:
+    env = gym.make("penaltyzoo/Keeper-v0", render_mode="rgb_array")
+    frames = []
+    for t in range(TRIALS):
+        env.reset(seed=SEED + t)
+        trial, done = [env.render()], False
+        while not done:
+            *_, terminated, truncated, _ = env.step(env.action_space.sample())
+            trial.append(env.render())
+            done = terminated or truncated
+        frames.append(trial)
+    return _gif(frames, name, 10)
+
+
+def _spaces(env_kwargs: dict) -> str:
+    env = penaltyzoo.raw_env(**env_kwargs)
+    rows = ["| agent | observation space | action space |", "|---|---|---|"]
+    for agent in (KICKER, KEEPER):
+        rows.append(f"| `{agent}` | `{env.observation_space(agent)}` | "
+                    f"`{env.action_space(agent)}` |")
+    return "\n".join(rows)
+
+
+def _page(name: str, title: str, body: str, image: str) -> None:
+    text = (f"# {title}\n\n<!-- generated by {COMMAND}; edit the docstrings, not this page -->"
+            f"\n\n{image}\n\n{body}")
+    (OUT / f"{name}.md").write_text(text, encoding="utf-8")
+    print(f"wrote {OUT / (name + '.md')}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-gifs", action="store_true", help="the pages only")
+    gifs = not parser.parse_args(argv).no_gifs
+    (OUT / "img").mkdir(parents=True, exist_ok=True)
+    image = (lambda make, *a: make(*a)) if gifs else (lambda make, *a: "")
+    _page("penalty-v0", "Penalty-v0 (AEC and Parallel)",
+          rst_to_markdown(MANUAL) + "\n## The Parallel API\n\n"
+          + rst_to_markdown(parallel_module.__doc__ or ""),
+          image(gif_aec, {}, "penalty-v0") + "\n\n"
+          + image(gif_parallel, {"kicker_actions": "aim", "run_up_cycles": 3,
+                                 "kicker_may_wait": True}, "penalty-v0-parallel"))
+    _page("keeper-v0", "Keeper-v0 and Kicker-v0 (Gymnasium)",
+          rst_to_markdown(gym_views.__doc__ or "") + "\n" + _spaces({}),
+          image(gif_keeper_view, "keeper-v0"))
+    for scenario in SCENARIO_REGISTRY.names():
+        kwargs = scenario_env(scenario)
+        args = "\n".join(f"- `{k} = {v!r}`" for k, v in kwargs.items())
+        about = scenarios_module.__doc__ if scenario in SCENARIOS else ""
+        body = (f"`penaltyzoo.env(**scenario_env({scenario!r}))`, or `scenario = "
+                f"\"{scenario}\"` in a league config.  Its arguments:\n\n{args}\n\n"
+                f"{_spaces(kwargs)}\n\n" + rst_to_markdown(about or ""))
+        _page(f"scenario-{scenario}", f"Scenario: {scenario}", body,
+              image(gif_aec, kwargs, f"scenario-{scenario}"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
