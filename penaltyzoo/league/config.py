@@ -136,6 +136,7 @@ class Run(_Strict):
     task_timeout: float = Field(DEFAULT_TASK_TIMEOUT, gt=0)
     summary_every: int = Field(1, ge=1)           # generations between printed summaries
     flush_every: int = Field(2000, ge=1)          # trial records between Parquet parts
+    tensorboard: bool = True                      # curves in RUN_DIR/tensorboard
 
 
 class Report(_Strict):
