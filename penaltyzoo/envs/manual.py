@@ -74,7 +74,7 @@ index  action                  power   direction
 
 Index 6 exists with ``keeper_actions="thesis6_stay"`` or ``keeper_stay=True`` (no dash) and with
 ``"thesis6_catch"`` (rcssserver's goalie catch, aimed at the ball).  ``keeper_actions=
-"continuous"``: ``Box([-100, -180], [100, 180])``, any dash ``[power, direction_deg]``
+"continuous"``: ``Box([0, -180], [100, 180])``, any dash ``[power, direction_deg]``
 (envs/continuous_actions.py).
 
 ``kicker_0``, ``kicker_actions="box"`` (default): ``Box([-max_shot_angle, 0],
