@@ -8,6 +8,8 @@ updates against torch's autograd and optimisers, step by step.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import torch
 from torch import nn
@@ -22,9 +24,32 @@ from agents.dqn.network import FlatMLP
 torch.set_flush_denormal(True)
 
 
+def skip_dynamo_import() -> None:
+    """Let torch.optim.Optimizer's bookkeeping run without importing ``torch._dynamo``.
+
+    ``__init__`` (through ``add_param_group``), ``state_dict``, ``load_state_dict`` and
+    ``zero_grad`` are wrapped in ``torch._disable_dynamo``, whose first call imports
+    ``torch._dynamo`` (about 2 s of CPU, the same again as torch itself) only to mark them as
+    not to be compiled, and caches the marked function on the wrapped one as
+    ``__dynamo_disable``.  Nothing here compiles, so while dynamo is not loaded the cache is
+    filled with the function itself: a call runs it as it is.  If dynamo is loaded already
+    (someone compiles), the wrappers are left to torch; if it is loaded later, these four
+    methods are traced like any Python code (at worst a graph break), never wrong.
+    """
+    if "torch._dynamo" in sys.modules:
+        return
+    probe = torch._disable_dynamo(lambda: None)
+    for method in vars(torch.optim.Optimizer).values():
+        fn = getattr(method, "__wrapped__", None)
+        if getattr(method, "__code__", None) is probe.__code__ and fn is not None:
+            if getattr(fn, "__dynamo_disable", None) is None:
+                setattr(fn, "__dynamo_disable", fn)
+
+
 def make_torch_optimizer(name: str, network: nn.Module, lr: float) -> torch.optim.Optimizer:
     """The torch optimiser ``name`` (one of config.OPTIMIZERS) with torch's defaults but ``lr``."""
     # fused/foreach: the same arithmetic in fewer kernel calls (Adam 150 -> 50 us a step).
+    skip_dynamo_import()
     params = network.parameters()
     if name == "adam":
         return torch.optim.Adam(params, lr=lr, fused=True)

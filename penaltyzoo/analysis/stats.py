@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 import numpy as np
-from scipy import stats as sps
+
+from penaltyzoo.analysis.special import fisher_two_sided, norm_ppf, norm_sf, t_ppf
 
 ArrayLike = float | int | np.ndarray | Sequence[float]
 
@@ -20,7 +21,7 @@ ArrayLike = float | int | np.ndarray | Sequence[float]
 def _z(confidence: float) -> float:
     if not 0.0 < confidence < 1.0:
         raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
-    return float(sps.norm.ppf(0.5 + confidence / 2.0))
+    return norm_ppf(0.5 + confidence / 2.0)
 
 
 def _unwrap(x: np.ndarray) -> float | np.ndarray:
@@ -81,8 +82,7 @@ def two_sided_fisher(s1: int, n1: int, s2: int, n2: int) -> float:
         return float("nan")
     if not (0 <= s1 <= n1 and 0 <= s2 <= n2):
         raise ValueError(f"successes must lie in [0, n]: got {s1}/{n1} and {s2}/{n2}")
-    result = sps.fisher_exact([[s1, n1 - s1], [s2, n2 - s2]], alternative="two-sided")
-    return float(min(1.0, result.pvalue))
+    return float(min(1.0, fisher_two_sided(((s1, n1 - s1), (s2, n2 - s2)))))
 
 
 def two_proportion_ztest(s1: int, n1: int, s2: int, n2: int) -> float:
@@ -98,7 +98,7 @@ def two_proportion_ztest(s1: int, n1: int, s2: int, n2: int) -> float:
     if se == 0.0:
         return 1.0
     z = (s1 / n1 - s2 / n2) / se
-    return float(2.0 * sps.norm.sf(abs(z)))
+    return float(2.0 * norm_sf(abs(z)))
 
 
 def holm(pvalues: Iterable[float]) -> np.ndarray:
@@ -154,5 +154,5 @@ def mean_ci(values: Iterable[float], confidence: float = 0.95) -> tuple[float, f
     mean = float(a.mean())
     if a.size < 2:
         return mean, float("nan"), float("nan")
-    half = float(sps.t.ppf(0.5 + confidence / 2.0, a.size - 1) * a.std(ddof=1) / np.sqrt(a.size))
+    half = float(t_ppf(0.5 + confidence / 2.0, a.size - 1) * a.std(ddof=1) / np.sqrt(a.size))
     return mean, mean - half, mean + half
