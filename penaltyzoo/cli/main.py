@@ -15,10 +15,15 @@ from collections.abc import Sequence
 DESCRIPTION = """Penalty shoot-outs between learning goalkeepers and kickers.
 
   penaltyzoo demo                          train a small keeper, evaluate it, render penalties
-  penaltyzoo train configs/thesis-shaped.toml --seed 1
-  penaltyzoo eval --keeper runs/thesis-shaped-seed1 --kicker spread --trials 1000
+  penaltyzoo train configs/beyond-shaped.toml --seed 1
+  penaltyzoo eval --keeper runs/beyond-shaped-seed1 --kicker spread --trials 1000
   penaltyzoo render --keeper oracle --kicker spread --trials 4 --out penalties.gif
-  penaltyzoo report runs/thesis-shaped-seed1 --out reports/shaped
+  penaltyzoo report runs/beyond-shaped-seed1 --out reports/shaped
+
+configs/beyond-*.toml are keepers that learn (beyond-shaped passes within a few hundred
+trials); configs/thesis-*.toml are the thesis's experiments as its text describes them and,
+by design, print "failed" in most seeds: the thesis's settings do not learn in this simulator
+(the "Every config" table of results/thesis-reproduction.md).
 """
 
 # command -> (its module, its one-line help)
