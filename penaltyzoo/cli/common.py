@@ -4,12 +4,32 @@ from __future__ import annotations
 
 import shlex
 import sys
+from pathlib import Path
 from typing import Any
+
+from penaltyzoo.train.config import Config
+from penaltyzoo.train.extend import finished_note, finished_state, reopen
+from penaltyzoo.train.run_folder import RunExists, RunFolder
 
 
 def command_line() -> str:
     """The command as the user typed it, quoted so that it can be pasted back."""
     return " ".join(["penaltyzoo", *(shlex.quote(a) for a in sys.argv[1:])])
+
+
+def before_training(run_dir: Path, cfg: Config, resume: bool, max_trials: int | None) -> None:
+    """``--resume``: reopen the finished run in ``run_dir`` to train its failed phase longer;
+    without it, a finished run is said to be finished (its saved summary follows)."""
+    folder = RunFolder(run_dir)
+    if resume:
+        print(reopen(folder, cfg, max_trials))
+        return
+    try:
+        state = finished_state(folder)
+    except RunExists:
+        return                      # TrainingRun refuses it with the reason
+    if state is not None:
+        print(finished_note(folder, state))
 
 
 def print_summary(s: dict[str, Any]) -> None:

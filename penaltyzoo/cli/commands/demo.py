@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from penaltyzoo.analysis.tables import outcome_table
-from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.cli.common import before_training, command_line, print_summary
 from penaltyzoo.cli.report import report_runs
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
@@ -44,17 +44,21 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, default=Path("runs/demo"), help="folder (default runs/demo)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-trials", type=int, default=1500, help="training budget (default 1500)")
+    p.add_argument("--resume", action="store_true",
+                   help="extend a finished demo whose training failed on its budget, up to "
+                        "--max-trials")
     p.add_argument("--no-progress", action="store_true")
 
 
 def run(args: argparse.Namespace) -> int:
     return run_demo(Path(args.out), seed=args.seed, max_trials=args.max_trials,
-                    progress=not args.no_progress, command=command_line())
+                    progress=not args.no_progress, command=command_line(), resume=args.resume)
 
 
 def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = True,
-             command: str = "penaltyzoo demo") -> int:
+             command: str = "penaltyzoo demo", resume: bool = False) -> int:
     cfg = parse_config({**DEMO_CONFIG, "seed": seed})
+    before_training(out / "run", cfg, resume, max_trials)
     training = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
                            command=command)
     summary = training.run()

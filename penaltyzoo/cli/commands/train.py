@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.cli.common import before_training, command_line, print_summary
 from penaltyzoo.train.config import load_config
 from penaltyzoo.train.run import TrainingRun, default_run_dir
 
@@ -19,6 +19,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, help="run folder (default: RUNS/<name>-seed<seed>)")
     p.add_argument("--runs", type=Path, default=Path("runs"), help="root of run folders")
     p.add_argument("--max-trials", type=int, help="cap every phase's trial budget (smoke runs)")
+    p.add_argument("--resume", action="store_true",
+                   help="extend a finished run whose phase failed on its budget: train that "
+                        "phase on up to --max-trials (default: the config's budget), then "
+                        "evaluate again (an interrupted run resumes without it)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
@@ -26,6 +30,7 @@ def run(args: argparse.Namespace) -> int:
     overrides = {"seed": args.seed} if args.seed is not None else {}
     cfg = load_config(args.config, overrides)
     out = args.out or default_run_dir(cfg, cfg.seed, args.runs)
+    before_training(out, cfg, args.resume, args.max_trials)
     summary = TrainingRun(cfg, out, progress=not args.no_progress, max_trials=args.max_trials,
                           command=command_line()).run()
     print_summary(summary)
