@@ -1,4 +1,5 @@
-"""What several commands share: the command line as typed, and a training run's summary."""
+"""What several commands share: the command line as typed, the three rates of an evaluation,
+the outcome table, and a training run's summary."""
 
 from __future__ import annotations
 
@@ -7,6 +8,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
+from penaltyzoo.analysis.stats import wilson_interval
+from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.train.config import Config
 from penaltyzoo.train.extend import finished_note, finished_state, reopen
 from penaltyzoo.train.run_folder import RunExists, RunFolder
@@ -15,6 +20,36 @@ from penaltyzoo.train.run_folder import RunExists, RunFolder
 def command_line() -> str:
     """The command as the user typed it, quoted so that it can be pasted back."""
     return " ".join(["penaltyzoo", *(shlex.quote(a) for a in sys.argv[1:])])
+
+
+# The README's glossary names each once; "save rate" is only ever the first.
+RATES = (("save rate", "non-goals among shots on target"),
+         ("catch rate", "trials the keeper caught the ball"),
+         ("non-goal rate", "trials that were not goals, misses included"))
+
+
+def rate_lines(outcomes: dict[str, int]) -> list[str]:
+    """The save, catch and non-goal rates of ``outcomes`` (counts by outcome), each with its
+    95% Wilson interval and what it counts."""
+    trials = sum(outcomes.values())
+    goals = outcomes.get("goal", 0)
+    on_target = trials - sum(outcomes.get(o, 0) for o in MISSES)
+    counts = ((on_target - goals, on_target), (outcomes.get("save", 0), trials),
+              (trials - goals, trials))
+    lines = []
+    for (name, what), (k, n) in zip(RATES, counts, strict=True):
+        if n == 0:
+            lines.append(f"{name:<14s}  n/a    ({what}: none)")
+            continue
+        lo, hi = wilson_interval(k, n)
+        lines.append(f"{name:<14s}{k / n:.3f}  95% Wilson [{lo:.3f}, {hi:.3f}]  ({what}: "
+                     f"{k}/{n})")
+    return lines
+
+
+def outcome_text(table: pd.DataFrame) -> str:
+    """An outcome table (analysis.tables.outcome_table) as text, its shares to 3 decimals."""
+    return table.to_string(index=False, formatters={"share": "{:.3f}".format})
 
 
 def before_training(run_dir: Path, cfg: Config, resume: bool, max_trials: int | None) -> None:
@@ -42,8 +77,8 @@ def print_summary(s: dict[str, Any]) -> None:
         print(f"  phase {p['name']}: {p['trials']} trials, {mark} (best streak {p['best_streak']})")
     ev = s["evaluation"]
     if ev.get("trials"):
-        lo, hi = ev["save_rate_ci95"]
-        print(f"  evaluation: {ev['trials']} greedy trials vs {ev['kicker']}: save rate "
-              f"{ev['save_rate']:.3f} [{lo:.3f}, {hi:.3f}]; "
+        print(f"  evaluation: {ev['trials']} greedy trials vs {ev['kicker']}; "
               f"{ev.get('side_bias', {}).get('verdict', '')}")
+        for line in rate_lines(ev.get("outcomes", {})):
+            print(f"    {line}")
     print(f"  records, checkpoints and summary.json in {s['run_dir']}")

@@ -16,7 +16,7 @@ from typing import Any
 from penaltyzoo.core import toml
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
-from penaltyzoo.play.agent import Agent, build_agent
+from penaltyzoo.play.agent import Agent, build_agent, registered_names
 from penaltyzoo.train.config import load_config
 from penaltyzoo.train.run_folder import RunFolder
 
@@ -60,6 +60,19 @@ def add_player_arguments(p: argparse.ArgumentParser, default_kicker: str = "spre
     p.add_argument("--seed", type=int, default=0, help="seed (default 0)")
 
 
+def _check_keeper_names_something(keeper: str) -> None:
+    """A keeper that looks like a path (it has a path separator, and is not ``module:Class``)
+    must be a folder: otherwise it is reported as a missing folder, not an unknown name."""
+    path = Path(keeper)
+    looks_like_path = "/" in keeper or "\\" in keeper or keeper.startswith(".")
+    if looks_like_path and ":" not in keeper and not path.is_dir():
+        what = "is not a folder" if path.exists() else "does not exist"
+        raise FileNotFoundError(
+            f"no such run folder: {keeper} {what}; --keeper takes a training run's folder "
+            f"(e.g. runs/beyond-shaped-seed1) or a keeper: {', '.join(registered_names('keeper'))}"
+            ", or 'module:Class'")
+
+
 def players(args: argparse.Namespace, render_mode: str | None = None
             ) -> tuple[raw_env, Agent, Agent]:
     """The env, keeper (greedy) and kicker the options describe."""
@@ -67,6 +80,7 @@ def players(args: argparse.Namespace, render_mode: str | None = None
     keeper_spec, keeper_args = args.keeper, key_values(args.keeper_arg, "--keeper-arg")
     checkpoint = args.checkpoint
     folder = RunFolder(args.keeper)
+    _check_keeper_names_something(args.keeper)
     if folder.path.is_dir():
         if not folder.config_path.is_file() or not folder.state_path.is_file():
             raise SystemExit(f"{folder.path} is not a penaltyzoo run folder (no config.toml and "

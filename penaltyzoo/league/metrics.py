@@ -197,7 +197,7 @@ def summary_text(state: Mapping[str, Any], cfg: Any, metrics: Mapping[str, Any])
             + f": {state['trial']} trials, {len(state['entries'])} entries")
     lines = [head]
     if metrics.get("value") is not None:
-        parts = [f"league value (save rate) {metrics['value']:.3f}"]
+        parts = [f"league value (non-goal rate) {metrics['value']:.3f}"]
         for population in ("keeper", "kicker"):
             e = metrics.get(f"latest_{population}_exploitability")
             if e is not None:
@@ -207,8 +207,9 @@ def summary_text(state: Mapping[str, Any], cfg: Any, metrics: Mapping[str, Any])
     ratings = Ratings.from_state(state["ratings"])
     for population in ("keeper", "kicker"):
         top = ratings.top(population, cfg.ratings.top_k)
-        ranked = ", ".join(f"{r.player} {r.mu:.1f}±{r.sigma:.1f}" for r in top.itertuples())
-        lines.append(f"  top {population}s: {ranked}")
+        ranked = ", ".join(f"{r.player} {r.ordinal:.1f} ({r.mu:.1f}±{r.sigma:.1f})"
+                           for r in top.itertuples())
+        lines.append(f"  top {population}s by ordinal, mu - 3 sigma (mu±sigma): {ranked}")
     return "\n".join(lines)
 
 

@@ -13,9 +13,10 @@ from penaltyzoo.train.progress import progress_bar
 
 
 def league_bar(enabled: bool, cfg: LeagueConfig, state: Mapping[str, Any]) -> Any:
-    """A bar over the generations and the closing evaluations, or None."""
-    done = state["generation"] + (state["stage"] == "done")
-    return progress_bar(enabled, cfg.name, cfg.league.generations + 1, done, unit="gen")
+    """A bar over the generations, counted as the summary's "generation x/N" counts them (the
+    closing evaluations are a stage of the last one, shown in the postfix), or None."""
+    return progress_bar(enabled, cfg.name, cfg.league.generations, state["generation"],
+                        unit="gen")
 
 
 def show_progress(bar: Any, state: Mapping[str, Any], cfg: LeagueConfig,
@@ -23,8 +24,10 @@ def show_progress(bar: Any, state: Mapping[str, Any], cfg: LeagueConfig,
     """One generation more on ``bar``; the summary to ``echo`` when it is due."""
     metrics = live_metrics(state["entries"], state["payoff"], cfg)
     if bar is not None:
-        bar.update(1)
+        bar.update(state["generation"] - bar.n)
         post = {"trials": state["trial"], "entries": len(state["entries"])}
+        if state["stage"] != "train":
+            post["stage"] = state["stage"]
         for key in ("keeper", "kicker"):
             if metrics.get(f"latest_{key}_exploitability") is not None:
                 post[f"expl_{key}"] = f"{metrics[f'latest_{key}_exploitability']:.2f}"

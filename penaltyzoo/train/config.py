@@ -150,8 +150,13 @@ class Config(_Strict):
 
 def format_validation_errors(err: ValidationError) -> str:
     """A pydantic error as one line per bad key: ``  phases.0.max_trials: <message>``."""
+    errors = err.errors()
+    locs = [tuple(e["loc"]) for e in errors]
     lines = []
-    for e in err.errors():
+    for e in errors:
+        loc = tuple(e["loc"])
+        if e["type"] == "too_short" and any(o[:len(loc)] == loc and o != loc for o in locs):
+            continue        # a list emptied by its bad items' errors, already listed
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
         msg = e["msg"]
         if e["type"] == "extra_forbidden":

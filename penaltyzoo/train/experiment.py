@@ -83,6 +83,13 @@ def run_experiment(config_path: str | Path, seeds: Sequence[int], out_root: str 
     return agg
 
 
+def clip_unit(low: float, high: float) -> list[float]:
+    """An interval of a rate, clipped to [0, 1]: the t interval of a mean of rates near 1 (or
+    0) reaches past it, and a rate cannot (NaN stays NaN)."""
+    return [low if math.isnan(low) else max(low, 0.0),
+            high if math.isnan(high) else min(high, 1.0)]
+
+
 def aggregate(cfg: Config, summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Across-seed statistics of a config's runs."""
     phases = []
@@ -111,9 +118,9 @@ def aggregate(cfg: Config, summaries: Sequence[dict[str, Any]]) -> dict[str, Any
         "phases": phases,
         "total_trials_median": tot_med, "total_trials_q1": tot_q1, "total_trials_q3": tot_q3,
         "total_trials_mean": float(sum(totals) / len(totals)) if totals else math.nan,
-        "accuracy_mean": acc_mean, "accuracy_ci95": [acc_lo, acc_hi],
+        "accuracy_mean": acc_mean, "accuracy_ci95": clip_unit(acc_lo, acc_hi),
         "accuracy_median": median_iqr(accuracy)[0] if accuracy else math.nan,
-        "non_goal_mean": ng_mean, "non_goal_ci95": [ng_lo, ng_hi],
+        "non_goal_mean": ng_mean, "non_goal_ci95": clip_unit(ng_lo, ng_hi),
         "wall_seconds_median": median_iqr([s["wall_seconds"] for s in summaries])[0],
         "per_seed": [{"seed": s["seed"], "status": s["status"], "train_trials": s["train_trials"],
                       "accuracy": s["evaluation"].get("save_rate"),

@@ -1,33 +1,45 @@
-"""Progress bars of long loops (tqdm, imported only when a bar is shown)."""
+"""Progress bars of long loops (tqdm, imported only when a bar is shown).
+
+A bar is drawn only on a terminal: redirected to a file or a pipe (a log, CI), a bar's every
+redraw would be a line of the log, so there is none.  On a terminal it is redrawn at most
+every :data:`REFRESH_SECONDS`, however fast the trials go.
+"""
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import IO, Any
+
+REFRESH_SECONDS = 0.5
 
 
-def progress_bar(enabled: bool, desc: str, total: int, initial: int = 0, unit: str = "trial"
-                 ) -> Any:
-    """A tqdm bar, or None when progress is off."""
-    if not enabled:
+def progress_bar(enabled: bool, desc: str, total: int, initial: int = 0, unit: str = "trial",
+                 stream: IO[str] | None = None) -> Any:
+    """A tqdm bar on ``stream`` (default stderr), or None when progress is off or ``stream``
+    is not a terminal."""
+    stream = sys.stderr if stream is None else stream
+    if not enabled or not stream.isatty():
         return None
-    from tqdm.auto import tqdm
+    from tqdm import tqdm
 
     return tqdm(total=total, initial=initial, desc=desc, unit=unit, dynamic_ncols=True,
-                leave=True)
+                leave=True, file=stream, mininterval=REFRESH_SECONDS)
 
 
 def tick(bar: Any, recent: Sequence[bool], streak: int | None = None,
          stats: Callable[[], Mapping[str, Any]] | None = None) -> None:
-    """One trial more on ``bar``: the save rate of the ``recent`` trials and, in training, the
-    promotion ``streak`` and the exploration rate of the keeper's ``stats()`` if it has one."""
+    """One trial more on ``bar``: the catch rate of the ``recent`` trials (``recent`` holds
+    whether each was a ``save``, the keeper holding the ball) and, in training, the promotion
+    ``streak`` and the exploration rate of the keeper's ``stats()`` if it has one.  The
+    postfix waits for the bar's next timed redraw."""
     if bar is None:
         return
     bar.update(1)
     if streak is None:
-        bar.set_postfix(save100=f"{sum(recent) / len(recent):.2f}")
+        bar.set_postfix(catch100=f"{sum(recent) / len(recent):.2f}", refresh=False)
         return
-    post = {"streak": streak, "save100": f"{sum(recent) / len(recent):.2f}"}
+    post = {"streak": streak, "catch100": f"{sum(recent) / len(recent):.2f}"}
     eps = stats().get("epsilon") if callable(stats) else None
     if eps is not None:
         post["eps"] = f"{eps:.3f}"

@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from penaltyzoo.analysis.tables import outcome_table
-from penaltyzoo.cli.common import before_training, command_line, print_summary
+from penaltyzoo.cli.common import before_training, command_line, outcome_text, print_summary
 from penaltyzoo.cli.report import report_runs
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
@@ -67,7 +67,7 @@ def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = 
         return 130
     records = read_records(out / "run")
     print("\noutcomes of the greedy evaluation:")
-    print(outcome_table(records[records["phase"] == "eval"]).to_string(index=False))
+    print(outcome_text(outcome_table(records[records["phase"] == "eval"])))
     gif, png = render_penalties(cfg.env, cfg.keeper.args, training, seed, out)
     paths = report_runs([out / "run"], out / "report", command)
     print(f"\n{gif}\n{png}\n{paths['markdown']}")
