@@ -1,8 +1,14 @@
-"""Top-down drawing of a penalty: pitch, goal, posts, keeper and its capture radius, ball, trail.
+"""Top-down drawing of a penalty: pitch, goal, posts, keeper and its capture radius, ball, trail,
+with the shot's number, its outcome and a legend (:mod:`penaltyzoo.envs.render_labels`).
 
 pygame (the ``render`` extra, pygame-ce) is an optional dependency: it is imported when a
 :class:`Renderer` is made, so this module (and the env, which imports it) loads without it, and
 only drawing asks for it.
+
+The ball is drawn at least :data:`BALL_MIN_PX` in radius, outlined, whatever the preset's scale
+(a real ball is a pixel or two at 640 px across an HFO penalty).  A ball past the view's edge (a
+parried or deflected ball of the small ``spl`` preset flies well wide of the goal) is drawn at
+the edge, hollow, so that every frame shows where it went.
 """
 
 from __future__ import annotations
@@ -11,6 +17,7 @@ import os
 
 import numpy as np
 
+from penaltyzoo.envs.render_labels import Labels
 from penaltyzoo.sim.presets import Preset
 
 GRASS = (46, 122, 60)
@@ -20,12 +27,15 @@ KICKER = (200, 60, 60)
 BALL = (250, 250, 250)
 TRAIL = (180, 220, 180)
 REACH = (250, 230, 120)
+OUTLINE = (20, 20, 20)
+BALL_MIN_PX = 6
 
 
 class Renderer:
     """Draws the simulator to an RGB array, or to a window in ``human`` mode."""
 
-    def __init__(self, preset: Preset, mode: str, fps: int = 10, width: int = 640) -> None:
+    def __init__(self, preset: Preset, mode: str, fps: int = 10, width: int = 640,
+                 labels: bool = True) -> None:
         try:
             import pygame
         except ImportError as err:  # pragma: no cover - depends on the install
@@ -51,6 +61,11 @@ class Renderer:
             pygame.display.set_caption("penaltyzoo")
             self.clock = pygame.time.Clock()
         self.surface = pygame.Surface(self.size)
+        self.labels = Labels(pygame, self.size, [
+            ("keeper", KEEPER, "disc"), ("reach", REACH, "ring"), ("kicker", KICKER, "disc"),
+            ("ball", BALL, "disc"), ("trail", TRAIL, "line")]) if labels else None
+        self.shot = 0                 # shots drawn so far: a new one starts at cycle 0
+        self._last: tuple[int, int, bool] | None = None
 
     def _px(self, x: float, y: float) -> tuple[int, int]:
         # x to the right, +y (the keeper's left) up the screen
@@ -76,7 +91,9 @@ class Renderer:
         pg.draw.circle(s, REACH, self._px(kx, ky), self._r(p.capture_distance), 1)
         pg.draw.circle(s, KEEPER, self._px(kx, ky), self._r(p.player_radius))
         pg.draw.circle(s, KICKER, self._px(*sim.kicker_body.position), self._r(p.player_radius))
-        pg.draw.circle(s, BALL, self._px(*sim.ball_pos), max(3, self._r(p.ball_radius)))
+        self._ball(sim.ball_pos)
+        if self.labels is not None:
+            self.labels.draw(s, self._shot_number(sim), sim.cycle, sim.outcome)
         if self.mode == "human":
             self.window.blit(s, (0, 0))
             pg.event.pump()
@@ -84,6 +101,28 @@ class Renderer:
             self.clock.tick(self.fps)
             return None
         return np.ascontiguousarray(np.transpose(pg.surfarray.pixels3d(s), (1, 0, 2)))
+
+    def _ball(self, pos: tuple[float, float]) -> None:
+        """The ball, outlined; clamped to the canvas (and hollow) when it is past the edge."""
+        pg, (w, h) = self.pg, self.size
+        r = max(BALL_MIN_PX, self._r(self.preset.ball_radius))
+        x, y = self._px(*pos)
+        cx, cy = min(max(x, r), w - 1 - r), min(max(y, r), h - 1 - r)
+        if (cx, cy) == (x, y):
+            pg.draw.circle(self.surface, BALL, (x, y), r)
+            pg.draw.circle(self.surface, OUTLINE, (x, y), r, 1)
+        else:
+            pg.draw.circle(self.surface, BALL, (cx, cy), r, 2)
+
+    def _shot_number(self, sim) -> int:
+        """Counts shots: a frame of another simulator, of an earlier cycle than the last
+        frame's, or of a trial still going after a finished one, begins the next."""
+        key = (id(sim), sim.cycle, sim.outcome is not None)
+        last = self._last
+        if last is None or key[0] != last[0] or key[1] < last[1] or (last[2] and not key[2]):
+            self.shot += 1
+        self._last = key
+        return self.shot
 
     def close(self) -> None:
         if self.mode == "human":
