@@ -45,6 +45,14 @@ from penaltyzoo.analysis.side_test import TEST_NAMES, side_bias
 from penaltyzoo.analysis.verdicts import verdict_text
 
 DEFAULT_GOAL_WIDTH = 14.02  # m, RoboCup 2D goal width, used when a run's summary lacks one
+EVAL_PHASE = "eval"         # the records' phase of a training run's greedy evaluation
+
+# The README's glossary names each rate once: the tables' overall_save_rate is shown as the
+# non-goal rate, and a summary's evaluation.save_rate (a key older than the glossary) as what
+# it is, the catch rate.
+SHOWN_AS = {f"overall_save_rate{x}": f"non_goal_rate{x}" for x in ("", "_low", "_high")}
+SUMMARY_KEYS_SHOWN_AS = {"evaluation.save_rate": "evaluation.save_rate (catch rate)",
+                         "evaluation.save_rate_ci95": "evaluation.save_rate_ci95 (catch rate)"}
 
 
 @dataclass
@@ -81,6 +89,17 @@ def _validate(runs: Sequence[RunData]) -> None:
                              f"(did it finish any trial?)")
 
 
+def headline_trials(df: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    """The trials a run's headline (its side bias, the comparison of runs) is measured on, and
+    what they are: the greedy evaluation's when the run has one, since training trials mix
+    the keeper's early, exploring selves with its last; otherwise every trial."""
+    if "phase" in df.columns:
+        ev = df[df["phase"] == EVAL_PHASE]
+        if len(ev):
+            return ev, f"the greedy evaluation's {len(ev)} trials"
+    return df, f"all {len(df)} trials (the run has no evaluation trials)"
+
+
 def _scalar(value: Any) -> bool:
     return value is None or isinstance(value, str | int | float | bool)
 
@@ -101,8 +120,8 @@ def _flatten(summary: Mapping, prefix: str = "") -> list[tuple[str, str]]:
 
 def _summary_blocks(summary: Mapping) -> list[Block]:
     """The summary's scalars in one table, then each top-level list of records as a table."""
-    blocks = [heading(3, "Summary"),
-              table(pd.DataFrame(_flatten(summary), columns=["key", "value"]))]
+    rows = [(SUMMARY_KEYS_SHOWN_AS.get(k, k), v) for k, v in _flatten(summary)]
+    blocks = [heading(3, "Summary"), table(pd.DataFrame(rows, columns=["key", "value"]))]
     for key, value in summary.items():
         if isinstance(value, list) and value and all(isinstance(v, Mapping) for v in value):
             rows = [{k: (v if _scalar(v) else str(v)) for k, v in item.items()} for item in value]
@@ -136,7 +155,9 @@ def _run_blocks(run: RunData, df: pd.DataFrame, bias_row: pd.Series, opts: dict,
     if run.summary:
         blocks += _summary_blocks(run.summary)
     adjusted = " (p Holm-adjusted across the runs)" if multi else ""
-    blocks += [heading(3, "Side bias"), paragraph(f"**{verdict_text(bias_row)}**{adjusted}")]
+    what = headline_trials(df)[1]
+    blocks += [heading(3, "Side bias"), paragraph(f"**{verdict_text(bias_row)}**{adjusted}"),
+               paragraph(f"Measured on {what}; the tables below count every trial.")]
     phase_bias = None
     if len(_phases(df)) > 1:
         phase_bias = side_bias(df, by="phase", alpha=opts["alpha"], test=opts["test"],
@@ -148,10 +169,10 @@ def _run_blocks(run: RunData, df: pd.DataFrame, bias_row: pd.Series, opts: dict,
     blocks += [
         heading(3, "Outcomes"), table(_outcomes_wide(df)),
         heading(3, "Save rate by side"),
-        table(present(side_table(df, centre_half_width=opts["chw"]))),
+        table(present(side_table(df, centre_half_width=opts["chw"]).rename(columns=SHOWN_AS))),
         heading(3, f"Save rate by band of the goal line ({opts['band']:g} m)"),
-        table(present(band_table(df, opts["band"]).drop(columns=_DROP,
-                                                                  errors="ignore"))),
+        table(present(band_table(df, opts["band"]).drop(columns=_DROP, errors="ignore")
+                      .rename(columns=SHOWN_AS))),
         heading(3, "Kickers"),
         table(present(kicker_table(df, alpha=opts["alpha"], test=opts["test"],
                                              centre_half_width=opts["chw"])
@@ -169,7 +190,7 @@ def _comparison(all_df: pd.DataFrame, bias: pd.DataFrame, ci: str) -> pd.DataFra
     merged = rates[cols].merge(
         bias[["run", "n", "bias", "bias_low", "bias_high", "p_value", "p_adjusted", "verdict"]],
         on="run", how="left")
-    return present(merged, ci)
+    return present(merged.rename(columns=SHOWN_AS), ci)
 
 
 def _figures(frames: dict[str, pd.DataFrame], runs: Sequence[RunData],
@@ -209,11 +230,13 @@ def _opening(runs: Sequence[RunData], title: str, header_lines: list[str] | None
     return [heading(1, title), bullets((
         *header, "Runs: " + ", ".join(f"`{r.name}`" for r in runs))), paragraph(
         "Sides are named from the keeper's point of view (+y = the keeper's left). The save "
-        "rate on target counts only shots on target (not wide, not off the post), so a "
-        "kicker's misses do not flatter the keeper; the overall save rate counts every "
-        f"non-goal. Side bias = save rate left - right, tested with "
-        f"{TEST_NAMES[test]} at alpha = {alpha:g}; a weak side is named only when the "
-        "(Holm-adjusted) p-value is below alpha.")]
+        "rate is the share of shots on target (not wide, not off the post) that were not "
+        "goals, so a kicker's misses do not flatter the keeper; the non-goal rate counts every "
+        "trial that was not a goal, misses included; the catch rate (a summary's "
+        "`evaluation.save_rate`) the trials in which the keeper caught the ball. Side bias = "
+        f"save rate left - right, tested with {TEST_NAMES[test]} at alpha = {alpha:g}; a weak "
+        "side is named only when the (Holm-adjusted) p-value is below alpha. A run's side "
+        "bias is measured on its greedy evaluation's trials when it has them.")]
 
 
 def write_report(
@@ -244,15 +267,16 @@ def write_report(
     opts = {"alpha": alpha, "test": test, "band": band_width, "angle": angle_bin_deg,
             "chw": centre_half_width, "ci": f"{100 * (1 - alpha):g}% CI"}
     frames = {r.name: r.records.assign(run=r.name) for r in runs}
-    all_df = pd.concat(frames.values(), ignore_index=True)
-    bias = side_bias(all_df, by="run", alpha=alpha, test=test,
+    heads = pd.concat([headline_trials(df)[0] for df in frames.values()], ignore_index=True)
+    bias = side_bias(heads, by="run", alpha=alpha, test=test,
                      centre_half_width=centre_half_width)
     blocks = _opening(runs, title, header_lines, test, alpha)
     multi = len(runs) > 1
     if multi:
         blocks += [heading(2, "Comparison of runs"),
                    paragraph("p-values Holm-adjusted across the runs."),
-                   table(_comparison(all_df, bias, opts["ci"]))]
+                   paragraph("Each run on its evaluation's trials where it has them."),
+                   table(_comparison(heads, bias, opts["ci"]))]
     sections, phase_bias = [], []
     for r in runs:
         row = bias[bias["run"] == r.name].iloc[0]
