@@ -151,13 +151,13 @@ class Config(_Strict):
 
 def format_validation_errors(err: ValidationError) -> str:
     """A pydantic error as one line per bad key: ``  phases.0.max_trials: <message>``."""
-    lines = []
     errors = err.errors()
+    locs = [tuple(e["loc"]) for e in errors]
+    lines = []
     for e in errors:
-        if e["type"] == "too_short" and any(
-                len(o["loc"]) > len(e["loc"]) and o["loc"][:len(e["loc"])] == e["loc"]
-                for o in errors):
-            continue        # pydantic's echo of an item's own error ("at least 1 item, not 0")
+        loc = tuple(e["loc"])
+        if e["type"] == "too_short" and any(o[:len(loc)] == loc and o != loc for o in locs):
+            continue        # a list emptied by its bad items' errors, already listed
         key = ".".join(str(p) for p in e["loc"]) or "(top level)"
         msg = e["msg"]
         if e["type"] == "extra_forbidden":

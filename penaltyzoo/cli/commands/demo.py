@@ -13,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from penaltyzoo.analysis.tables import outcome_table
-from penaltyzoo.cli.common import command_line, print_summary
+from penaltyzoo.cli.common import before_training, command_line, outcome_text, print_summary
 from penaltyzoo.cli.report import report_runs
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
@@ -44,6 +44,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, default=Path("runs/demo"), help="folder (default runs/demo)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-trials", type=int, default=1500, help="training budget (default 1500)")
+    p.add_argument("--resume", action="store_true",
+                   help="extend a finished demo whose training failed on its budget, up to "
+                        "--max-trials")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--no-tensorboard", action="store_true",
                    help="no TensorBoard curves in the run folder")
@@ -51,13 +54,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     return run_demo(Path(args.out), seed=args.seed, max_trials=args.max_trials,
-                    progress=not args.no_progress, command=command_line(),
+                    progress=not args.no_progress, command=command_line(), resume=args.resume,
                     tensorboard=not args.no_tensorboard)
 
 
 def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = True,
-             command: str = "penaltyzoo demo", tensorboard: bool = True) -> int:
+             command: str = "penaltyzoo demo", resume: bool = False,
+             tensorboard: bool = True) -> int:
     cfg = parse_config({**DEMO_CONFIG, "seed": seed})
+    before_training(out / "run", cfg, resume, max_trials)
     training = TrainingRun(cfg, out / "run", progress=progress, max_trials=max_trials,
                            command=command, tensorboard=tensorboard)
     summary = training.run()
@@ -66,7 +71,7 @@ def run_demo(out: Path, seed: int = 0, max_trials: int = 1500, progress: bool = 
         return 130
     records = read_records(out / "run")
     print("\noutcomes of the greedy evaluation:")
-    print(outcome_table(records[records["phase"] == "eval"]).to_string(index=False))
+    print(outcome_text(outcome_table(records[records["phase"] == "eval"])))
     gif, png = render_penalties(cfg.env, cfg.keeper.args, training, seed, out)
     paths = report_runs([out / "run"], out / "report", command)
     print(f"\n{gif}\n{png}\n{paths['markdown']}")
