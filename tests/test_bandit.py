@@ -38,11 +38,11 @@ def test_bandit_learns_to_shoot_at_the_weak_side(policy, guess_y, weak_sign):
     goal_rate = np.mean([r["outcome"] == "goal" for r in late])
     assert goal_rate > 0.75, f"{policy}: scored {goal_rate:.2f} in the last 250 shots"
     # its best shot is a hard one away from the side the keeper guessed (angle > 0 is toward the
-    # keeper's left): at the weak side, or through the middle, which HFO's end-of-cycle capture
-    # lets a 2.7 m/cycle ball pass almost every time (the guessing keeper leaves the middle)
+    # keeper's left): at the weak side, or through the middle, which the guessing keeper leaves
     best = env.kicker_action_table[kicker.stats()["best_arm"]]
     angle, power = best.angle, best.power
-    assert np.sign(angle) in (weak_sign, 0.0) and power == 100.0
+    hardest = max(shot.power for shot in env.kicker_action_table)
+    assert np.sign(angle) in (weak_sign, 0.0) and power == hardest
     # and the early shots, before it knew, were no better than the late ones
     early = np.mean([r["outcome"] == "goal" for r in records[:50]])
     assert early < goal_rate

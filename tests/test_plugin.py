@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.config import parse_league_config
 from penaltyzoo.league.coordinator import League
 from penaltyzoo.play.agent import registered_names
@@ -59,7 +60,9 @@ def check_it_played_and_learnt(out: Path) -> None:
     assert len(trained) == 2 * 3 * 15
     final = df[(df["kicker"] == "picker@v2") & (df["kind"] == "eval")]
     assert len(final) == 20
-    assert (final["shot_angle_deg"] < 0).all() and (final["shot_power"] == 100).all()
+    # the example shoots its hardest shots, at the scenario's highest power
+    hardest = max(scenario_env("contested")["kicker_powers"])
+    assert (final["shot_angle_deg"] < 0).all() and (final["shot_power"] == hardest).all()
 
 
 def test_a_plugin_by_module_and_class(plugin_folder, tmp_path):

@@ -1,31 +1,36 @@
-"""Preset scenarios: named games (physics plus the rules of play), and the check that one is
-genuinely mixed.
+"""Preset scenarios: named games (physics plus the rules of play).
 
 ``contested``: the thesis's physics (preset ``hfo``, registered again under the name
-``contested`` so its records say which game they come from) with two changes of rules:
+``contested`` so its records say which game they come from) with changes of rules:
 
 * the kicker chooses power as well as aim: 7 aim points across the goal x powers 40 (the
-  thesis's kick) and 100;
+  thesis's kick) and 70;
+* the kick's aim errs more the harder it is struck: the preset ``contested`` turns the aim by a
+  Gaussian error whose standard deviation is ``aim_error_sd`` degrees at full power and grows in
+  proportion to power (``aim_error_exponent`` 1), drawn from the env's seeded generator
+  (:func:`penaltyzoo.sim.kick.aim_error_sd`).  rcssserver's own kick noise grows with power in
+  the proportion the speed does, so without this rule a hard shot is as accurate as a soft one;
+  human and robot kicks are not, and the rule gives the kicker the speed-accuracy trade-off of a
+  real penalty.  ``hfo`` has no aim error (``aim_error_sd`` 0);
 * the keeper has 5 run-up cycles to move before the ball is struck, without seeing the aim
   (``run_up_cycles``), and may stand still (``keeper_stay``).
 
-A power-100 shot reaches the line in about 4.5 cycles; a keeper standing in the middle then
-covers about 2.6 m of each side of its 7 m half-goal, so the oracle cannot reach a hard shot
-placed wide of it, while a keeper that guessed that side during the run-up can.  Aiming at the
-corners themselves risks the post and the outside of it (rcssserver's kick and ball noise).
-Neither side has a pure best strategy: :func:`penaltyzoo.league.scenario_check.check_scenario`
-measures it.
+A soft shot gives the keeper time to react and is accurate; a hard one does not and is not, and
+aimed near a post it often misses.  The keeper must choose between holding the middle, where it
+reacts to the shot, and committing to a side during the run-up, where it reaches a hard shot
+placed there and concedes the other side.  Why power 70 and not 100: HFO's referee judges the
+capture only at the end of each cycle, so a ball that moves further in a cycle than the depth of
+the keeper's capture zone in front of the goal line (``capture_distance + ball_radius``) can pass
+through the keeper between two cycles.  At power 100 it still moves that fast when it reaches
+the keeper, and a hard shot down the middle beat even a keeper standing in its path so often
+that it was the kicker's best shot and the keeper's run-up was worth nothing; at power 70 the
+ball arrives slower, and a keeper in its path stops most such shots.
+``docs/scenarios.md`` (``penaltyzoo game-value``) measures the game: its value without learning
+(``V_grid``), its mixtures, and that neither side has a pure best strategy.
 
-A note on power: rcssserver's kick noise grows with power, but so does the kick's speed, in
-the same proportion (both are linear in power below ``ball_accel_max``), so a harder shot is not
-less accurate in direction; a soft one even collects more of the per-cycle ball noise on its
-longer way (aimed at 22.6 deg past a keeper that stands still, the crossing point spreads with a
-standard deviation of 0.62 m at power 40 and 0.43 m at power 100; at the corner, 32 deg, 45% and
-41% miss).  The price of a soft shot is time: the keeper reaches it.
-
-The scripted keeper that guesses (``guess``: ``agents.keepers.GuessingKeeper``) is any keeper
-that reads the true state (the oracle by default) shown, before the ball moves, a phantom shot
-at ``guess_y``.
+The scripted keepers that move during the run-up are ``guess`` (``agents.keepers.GuessingKeeper``:
+an oracle shown a phantom shot at ``guess_y`` before the ball moves) and ``plan``
+(``agents.plans.PlanKeeper``: one action held for a number of run-up cycles, then the oracle).
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ SCENARIOS: dict[str, dict[str, Any]] = {
         "run_up_cycles": 5,
         "kicker_actions": "aim",
         "kicker_aims": 7,
-        "kicker_powers": [40.0, 100.0],
+        "kicker_powers": [40.0, 70.0],
         "keeper_stay": True,
     },
 }

@@ -16,6 +16,15 @@ and with the ball's speed::
 The noise vector (length U(0, max_noise), direction U(-pi, pi)) joins the kick's acceleration
 before ``ball_accel_max`` caps the sum (``MPObject::_inc``).  Power is bounded to
 ``[-max_power, max_power]`` as the server's ``NormalizeKickPower`` does.
+
+**Aim error, a rule of the package's own** (not rcssserver's; off in ``hfo``): the server's noise
+grows with power in the proportion the speed does, so a hard kick is as accurate in direction as
+a soft one.  Human and robot kicks trade speed for accuracy; a preset with ``aim_error_sd`` > 0
+turns the aim by a Gaussian error of standard deviation::
+
+    sd = aim_error_sd * (|power| / max_power) ** aim_error_exponent      (degrees)
+
+drawn from the simulator's seeded stream with the kick noise (``noise.kick``), before it.
 """
 
 from __future__ import annotations
@@ -40,6 +49,15 @@ def noise_rate(dir_diff_deg: float, edge_dist: float, kickable_margin: float,
     pos_rate = 0.5 + 0.25 * (dir_diff_deg / 180.0 + edge_dist / kickable_margin)
     speed_rate = 0.5 + 0.5 * ball_speed / (ball_speed_max * ball_decay)
     return pos_rate + speed_rate
+
+
+def aim_error_sd(preset: Preset, power: float) -> float:
+    """The standard deviation (deg) of the aim error of a kick of ``power``: 0 where the
+    preset has no aim error."""
+    if preset.aim_error_sd == 0.0:
+        return 0.0
+    share = abs(bounded_power(preset, power)) / preset.max_power
+    return preset.aim_error_sd * share ** preset.aim_error_exponent
 
 
 def bounded_power(preset: Preset, power: float) -> float:

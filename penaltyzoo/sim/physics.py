@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pymunk
 
 from penaltyzoo.core.sides import side_of
 from penaltyzoo.sim import catch, kick, referee
+from penaltyzoo.sim.noise import Noise, Uniforms
 from penaltyzoo.sim.presets import Preset
 from penaltyzoo.sim.state import SimState
 
@@ -38,69 +38,6 @@ _MOVERS = 0b10
 # Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level
 # ``__setattr__`` that pymunk's bodies route every attribute assignment through
 _set_velocity = pymunk.Body.velocity.fset
-
-
-@dataclass(frozen=True)
-class Noise:
-    """Which of rcssserver's noise sources are on."""
-
-    ball: bool = True
-    kick: bool = True
-    keeper: bool = True
-
-    @classmethod
-    def of(cls, value: bool | Noise | dict) -> Noise:
-        if isinstance(value, Noise):
-            return value
-        if isinstance(value, bool):
-            return cls(value, value, value)
-        if isinstance(value, dict):
-            unknown = set(value) - {"ball", "kick", "keeper"}
-            if unknown:
-                raise ValueError(
-                    f"noise: unknown source(s) {sorted(unknown)}; valid: ball, kick, keeper"
-                )
-            return cls(**{k: bool(v) for k, v in value.items()})
-        raise ValueError(f"noise must be a bool or a dict of ball/kick/keeper, got {value!r}")
-
-    @property
-    def off(self) -> bool:
-        return not (self.ball or self.kick or self.keeper)
-
-
-class _Uniforms:
-    """U(0, 1) draws taken from a generator in blocks: one numpy call per block, not per draw.
-
-    The sequence is a pure function of the generator's state, so a seeded reset replays it.
-    """
-
-    BLOCK = 512
-
-    def __init__(self, rng: np.random.Generator) -> None:
-        self.rng = rng
-        self.buffer: list[float] = []
-        self.i = 0
-
-    def __call__(self) -> float:
-        if self.i >= len(self.buffer):
-            self.buffer = self.rng.random(self.BLOCK).tolist()
-            self.i = 0
-        u = self.buffer[self.i]
-        self.i += 1
-        return u
-
-    def polar(self, max_length: float) -> tuple[float, float]:
-        """rcssserver's noise vector: length U(0, max_length), direction U(-pi, pi)."""
-        i = self.i
-        if i + 2 <= len(self.buffer):      # the usual case, without two calls of self()
-            u_length, u_angle = self.buffer[i], self.buffer[i + 1]
-            self.i = i + 2
-        else:
-            u_length = self()
-            u_angle = self()
-        length = u_length * max_length
-        angle = (2.0 * u_angle - 1.0) * math.pi
-        return length * math.cos(angle), length * math.sin(angle)
 
 
 def _first_contact(rx: float, ry: float, dx: float, dy: float, radius: float) -> float | None:
@@ -167,7 +104,7 @@ class Simulator:
     def reset(self, rng: np.random.Generator, keeper_y: float = 0.0) -> None:
         p = self.preset
         if rng is not self.rng or not hasattr(self, "uniform"):
-            self.uniform = _Uniforms(rng)
+            self.uniform = Uniforms(rng)
         self.rng = rng
         self.cycle = 0
         # positions are kept as floats and mirrored into the pymunk bodies, which are read once
@@ -239,6 +176,10 @@ class Simulator:
     def _kick_accel(self) -> tuple[float, float]:
         angle_deg, power = self.shot
         polar = self.uniform.polar if self.noise.kick else None
+        sd = kick.aim_error_sd(self.preset, power)
+        if polar is not None and sd > 0.0:
+            # a preset's speed-accuracy rule (off in hfo, which then draws nothing here)
+            angle_deg += sd * self.uniform.normal()
         return kick.kick_accel(self.preset, angle_deg, power, self.ball_vel, polar)
 
     @functools.lru_cache(maxsize=64)  # noqa: B019  (a handful of actions, one simulator)

@@ -75,6 +75,11 @@ class Preset:
     ball_timeout_cycles: int   # the ball untouched this long after the kick: timeout
     max_trial_cycles: int
     stop_speed: float          # slower than this (m/cycle) before the line: stopped
+    # --- the aim error, a rule of the package's own (penaltyzoo.sim.kick.aim_error_sd): a
+    #     Gaussian turn of the aim with sd aim_error_sd * (power/max_power)**aim_error_exponent
+    #     degrees; 0 (off) in the presets that follow rcssserver
+    aim_error_sd: float = 0.0
+    aim_error_exponent: float = 1.0
 
     @property
     def half_goal(self) -> float:
@@ -138,7 +143,13 @@ class Preset:
         return min(accel / (1.0 - self.player_decay), self.player_speed_max)
 
     def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """Every field, except those of an optional rule that is off (the aim error), so that
+        the record of a preset without the rule reads as it did before the rule existed."""
+        d = dataclasses.asdict(self)
+        if self.aim_error_sd == 0.0:
+            for name in _AIM_ERROR_FIELDS:
+                d.pop(name)
+        return d
 
 
 # Every number, the server parameter or HFO rule it comes from, and the reference measurement
@@ -247,22 +258,26 @@ SPL = Preset(
 )
 
 # The league's contested scenario plays on the thesis's physics under its own name, so that its
-# records say which game they come from (its rules of play are in penaltyzoo/envs/scenarios.py).
-CONTESTED = dataclasses.replace(HFO, name="contested")
+# records say which game they come from (its rules of play are in penaltyzoo/envs/scenarios.py),
+# with one rule of its own: an aim error that grows with power (penaltyzoo.sim.kick), 10 degrees
+# sd at full power and in proportion below, the speed-accuracy trade-off of human and robot kicks
+# that rcssserver's kick lacks.  docs/scenarios.md measures what it does to the game.
+CONTESTED = dataclasses.replace(HFO, name="contested", aim_error_sd=10.0, aim_error_exponent=1.0)
 
 PRESETS: dict[str, Preset] = {p.name: p for p in (HFO, HFO_CODE, SPL, CONTESTED)}
 
+_AIM_ERROR_FIELDS = ("aim_error_sd", "aim_error_exponent")
 # name -> the least value of an integer field
 _INT_FIELDS = {"ball_timeout_cycles": 1, "max_trial_cycles": 1, "catch_ban_cycles": 0}
 _CHOICE_FIELDS = {"capture_rule": CAPTURE_RULES}
 _PROBABILITIES = {"catch_probability", "ball_decay", "player_decay", "side_dash_rate",
                   "back_dash_rate", "parry_restitution", "post_restitution"}
 _MAY_BE_ZERO = {"ball_rand", "player_rand", "kick_rand", "goal_depth", "parry_restitution",
-                "post_restitution", "stop_speed", "catch_probability"}
+                "post_restitution", "stop_speed", "catch_probability", "aim_error_sd"}
 # fields with a range of their own (both ends included) rather than "positive"
 _RANGES = {"kicker_bearing": (0.0, 180.0), "dash_angle_step": (0.0, 180.0),
            "min_dash_power": (-math.inf, 0.0), "min_catch_angle": (-180.0, 180.0),
-           "max_catch_angle": (-180.0, 180.0)}
+           "max_catch_angle": (-180.0, 180.0), "aim_error_sd": (0.0, 90.0)}
 
 
 def register_preset(preset: Preset) -> None:
