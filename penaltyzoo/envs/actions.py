@@ -85,6 +85,20 @@ def shot_label(angle: float, power: float) -> str:
     return f"shot[{angle:+.1f},{power:g}]"
 
 
+def plan_label(action: Action, hold: int, start: int = 0) -> str:
+    """A run-up plan's name (the ``plan`` keeper's): ``plan[L100x3]`` is a power-100 dash to the
+    keeper's left (+y) in its first 3 cycles, ``plan[R33.3x2@4]`` a power-33.3 dash to its right
+    in cycles 4 and 5, ``plan[none]`` no plan at all."""
+    if hold == 0:
+        return "plan[none]"
+    side, ahead = math.sin(math.radians(action.angle)), math.cos(math.radians(action.angle))
+    if action.kind != DASH or action.power == 0.0:
+        way = action.kind[0].upper() if action.kind != DASH else "S"     # C(atch), S(tay)
+    else:
+        way = "L" if side > 1e-9 else "R" if side < -1e-9 else "F" if ahead > 0 else "B"
+    return f"plan[{way}{action.power:g}x{hold}" + (f"@{start}]" if start else "]")
+
+
 KICKER_ACTION_SETS = ("box", "aim")
 
 

@@ -1,0 +1,225 @@
+"""The game's value measured without learning: ``V_grid``.
+
+A scenario's keeper moves blind during the run-up (the shot stays hidden until the ball is
+struck), so what it does before the kick is a plan fixed in advance, and what it does after is a
+reaction to a moving ball, whose physical limit is the oracle's.  The grid's keepers are
+therefore run-up plans followed by the oracle (the ``plan`` keeper, ``agents.plans``): each dash
+of the keeper's action set held for 1 to ``run_up_cycles + 1`` cycles from the start (every
+cycle in which the keeper acts before it sees the ball move, the kick's own included), and the
+oracle alone (no plan).  They span where the keeper stands and how fast it moves when the ball
+is struck.  The grid's kickers are the scenario's pure shots.
+
+Each cell is played until its 95% Wilson interval's half-width is at most ``half_width`` (1.5
+points by default): a pilot round, then rounds that give each cell the trials its rate asks
+for (fewer near 0 or 1).  The pitch is left-right symmetric and so is every rule and player
+here, so a cell and its mirror image (the mirrored plan against the mirrored shot) are one
+measurement, played once (``mirror = False`` plays both).  The matrix game is solved by
+:func:`penaltyzoo.analysis.gametheory.solve_zero_sum`; its value's interval is the parametric
+bootstrap over cells (each cell's count drawn anew from its binomial, the game solved again).
+
+Seeds derive by name from the seed, the scenario, the pair and the round, and the counts are
+saved after every round (``store``), so an interrupted measurement resumes where it stopped and
+gives what an uninterrupted one would.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from penaltyzoo.analysis.equilibrium import half_widths, trials_for_half_width
+from penaltyzoo.core.files import atomic_write_json
+from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.actions import DASH, plan_label, shot_label
+from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.league.backends import Backend
+from penaltyzoo.league.game_solution import GameValue, solve_game
+from penaltyzoo.league.measure import Cell, play_cells
+from penaltyzoo.league.tasks import AgentPayload
+
+FAMILIES = ("hold", "late")
+ORACLE = AgentPayload("oracle", "oracle", {}, None)
+# env options that change only what a learning keeper sees and is rewarded with: scripted
+# players ignore them, so they are not part of the game
+LEARNING_ONLY = ("keeper_observation", "observation_options", "keeper_reward", "outcome_rewards",
+                 "shaping_scale", "render_mode")
+
+
+def game_of(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The game an env plays: its options without those that only a learner reads."""
+    return {k: v for k, v in env_kwargs.items() if k not in LEARNING_ONLY}
+
+
+def blind_cycles(env: raw_env) -> int:
+    """The keeper's actions chosen before it sees the ball move: the run-up's and the kick's."""
+    return env.unwrapped.run_up_cycles + 1
+
+
+def plan_payloads(env: raw_env, family: str = "hold") -> list[AgentPayload]:
+    """The oracle, then every dash of the keeper's set held for 1..``blind_cycles`` cycles:
+    from the first cycle (``hold``: the keeper stands displaced at the kick) or ending at the
+    kick (``late``: it is still moving when the ball is struck)."""
+    if family not in FAMILIES:
+        raise ValueError(f"unknown plan family {family!r}; valid: {', '.join(FAMILIES)}")
+    blind = blind_cycles(env)
+    out = [ORACLE]
+    for i, action in enumerate(env.unwrapped.keeper_action_table):
+        if action.kind != DASH or action.power == 0.0:
+            continue            # a held stay is the oracle's own hold
+        for hold in range(1, blind + 1):
+            start = 0 if family == "hold" else blind - hold
+            out.append(AgentPayload(plan_label(action, hold, start), "plan",
+                                    {"action": i, "hold": hold, "start": start}, None))
+    return out
+
+
+def shot_payloads(env: raw_env) -> list[AgentPayload]:
+    """A fixed kicker at each of the scenario's discrete shots, in table order."""
+    table = env.unwrapped.kicker_action_table
+    if not table:
+        raise ValueError("the game's value needs a discrete set of shots: kicker_actions = "
+                         "'aim' (the env has 'box')")
+    return [AgentPayload(shot_label(s.angle, s.power), "fixed",
+                         {"angle": s.angle, "power": s.power}, None) for s in table]
+
+
+def mixture_payload(label: str, kickers: Sequence[AgentPayload], weights: Sequence[float]
+                    ) -> AgentPayload:
+    """A ``mixture`` kicker drawing one of ``kickers`` per trial by ``weights``."""
+    comps = [{"spec": k.spec, **dict(k.args), "weight": float(w)}
+             for k, w in zip(kickers, weights, strict=True) if w > 1e-9]
+    return AgentPayload(label, "mixture", {"components": comps}, None)
+
+
+def mirror_indices(env: raw_env, keepers: Sequence[AgentPayload]
+                   ) -> tuple[list[int], list[int]]:
+    """For each keeper and each shot, the index of its left-right mirror image."""
+    raw = env.unwrapped
+    actions = raw.keeper_mirror_action
+    table = raw.kicker_action_table
+    # aim points come from a linspace, so a shot and its mirror differ in the 14th digit
+    shots = [min(range(len(table)), key=lambda j, s=s: (table[j].power != s.power,
+                                                          abs(table[j].angle + s.angle)))
+             for s in table]
+    if actions is None or any(abs(table[j].angle + s.angle) > 1e-9 or table[j].power != s.power
+                              for s, j in zip(table, shots, strict=True)):
+        raise ValueError("the action sets are not mirror symmetric; measure with mirror = False")
+    key = {(k.spec, json.dumps(dict(k.args), sort_keys=True)): i for i, k in enumerate(keepers)}
+    out = []
+    for k in keepers:
+        args = dict(k.args)
+        if "action" in args:
+            args["action"] = actions[args["action"]]
+        out.append(key[(k.spec, json.dumps(args, sort_keys=True))])
+    return out, list(shots)
+
+
+def cell_index(rows: int, cols: int, mirror_rows: Sequence[int] | None,
+               mirror_cols: Sequence[int] | None) -> tuple[np.ndarray, list[tuple[int, int]]]:
+    """``(index, measured)``: the measurement each cell of the matrix reads (``index[i, j]``)
+    and the cells measured, one of each mirror pair (the first in row-major order)."""
+    index = np.full((rows, cols), -1, dtype=np.int64)
+    measured: list[tuple[int, int]] = []
+    for i in range(rows):
+        for j in range(cols):
+            if index[i, j] >= 0:
+                continue
+            index[i, j] = len(measured)
+            if mirror_rows is not None:
+                index[mirror_rows[i], mirror_cols[j]] = len(measured)
+            measured.append((i, j))
+    return index, measured
+
+
+class _Tally:
+    """The counts of the measured cells, saved after each round."""
+
+    def __init__(self, size: int, identity: dict[str, Any], store: Path | None) -> None:
+        self.n = np.zeros(size, dtype=np.int64)
+        self.saves = np.zeros(size, dtype=np.int64)
+        self.misses = np.zeros(size, dtype=np.int64)
+        self.rounds = 0
+        self.identity, self.path = identity, (store / "counts.json" if store else None)
+        if self.path is not None and self.path.is_file():
+            saved = json.loads(self.path.read_text(encoding="utf-8"))
+            if saved.get("identity") != json.loads(json.dumps(identity)):
+                raise ValueError(f"{self.path} holds another measurement (scenario, seed or "
+                                 "grid differ); choose another folder")
+            self.rounds = int(saved["rounds"])
+            for name in ("n", "saves", "misses"):
+                setattr(self, name, np.asarray(saved[name], dtype=np.int64))
+
+    def save(self) -> None:
+        if self.path is not None:
+            atomic_write_json(self.path, {"identity": self.identity, "rounds": self.rounds,
+                                          "n": self.n.tolist(), "saves": self.saves.tolist(),
+                                          "misses": self.misses.tolist()})
+
+
+def _wanted(tally: _Tally, half_width: float, pilot: int, max_trials: int) -> np.ndarray:
+    """Trials to add to each measured cell in the next round (0: it is done)."""
+    if tally.rounds == 0:
+        return np.full(tally.n.shape, pilot, dtype=np.int64)
+    wide = half_widths(tally.saves, tally.n) > half_width
+    # 5% over the estimate, so that a cell rarely needs a third round
+    need = np.ceil(1.05 * trials_for_half_width(tally.saves, tally.n, half_width))
+    target = np.minimum(need.astype(np.int64), max_trials)
+    return np.where(wide, np.maximum(target - tally.n, 0), 0)
+
+
+def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: _Tally,
+                add: np.ndarray, cells: Sequence[tuple[int, int]],
+                keepers: Sequence[AgentPayload], kickers: Sequence[AgentPayload],
+                backend: Backend | None, progress: bool | None) -> None:
+    todo = [k for k in range(len(cells)) if add[k] > 0]
+    plan = [Cell(keepers[cells[k][0]], kickers[cells[k][1]], int(add[k]),
+                 derive_seed(seed, "game-value", name, keepers[cells[k][0]].label,
+                             kickers[cells[k][1]].label, tally.rounds)) for k in todo]
+    with tqdm(total=int(add.sum()), desc=f"{name} round {tally.rounds + 1}", unit="trial",
+              disable=None if progress else True, leave=False) as bar:
+        counts = play_cells(env_kwargs, plan, backend, bar.update)
+    for k, c in zip(todo, counts, strict=True):
+        tally.n[k] += c.trials
+        tally.saves[k] += c.saves
+        tally.misses[k] += c.misses
+    tally.rounds += 1
+    tally.save()
+
+
+def measure_game_value(env_kwargs: Mapping[str, Any], name: str, *, seed: int = 0,
+                       half_width: float = 0.015, pilot: int = 300, max_trials: int = 20000,
+                       max_rounds: int = 4, mirror: bool = True, family: str = "hold",
+                       draws: int = 1000, backend: Backend | None = None,
+                       store: str | Path | None = None, progress: bool | None = None
+                       ) -> GameValue:
+    """``V_grid`` of the game ``env_kwargs`` (named ``name`` in seeds and tables): the plan grid
+    against every pure shot, each cell to a 95% half-width of ``half_width`` (or
+    ``max_trials``), solved, with a ``draws``-fold bootstrap interval."""
+    env = raw_env(**dict(env_kwargs))
+    keepers, kickers = plan_payloads(env, family), shot_payloads(env)
+    mirrors = mirror_indices(env, keepers) if mirror else (None, None)
+    env.close()
+    index, cells = cell_index(len(keepers), len(kickers), *mirrors)
+    identity = {"name": name, "env": dict(env_kwargs), "seed": seed, "mirror": mirror,
+                "family": family, "pilot": pilot, "half_width": half_width,
+                "max_trials": max_trials, "keepers": [k.label for k in keepers],
+                "kickers": [k.label for k in kickers]}
+    folder = Path(store) if store is not None else None
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+    tally = _Tally(len(cells), identity, folder)
+    while tally.rounds < max_rounds:
+        add = _wanted(tally, half_width, pilot, max_trials)
+        if not add.any():
+            break
+        _play_round(env_kwargs, name, seed, tally, add, cells, keepers, kickers, backend,
+                    progress)
+    return solve_game(name, dict(env_kwargs), [k.label for k in keepers],
+                      [k.label for k in kickers], tally.n, tally.saves, tally.misses, index,
+                      half_width=half_width, seed=seed,
+                      rounds=tally.rounds, draws=draws)

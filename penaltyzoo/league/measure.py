@@ -1,0 +1,129 @@
+"""Measuring players against each other through league tasks on a backend: the counts of many
+(keeper, kicker) cells, and a keeper trained against one opponent.
+
+The worker functions here wrap :func:`penaltyzoo.league.tasks.run_task` and send back only
+counts (not every trial's record), so that a measurement of a million trials moves a few
+numbers between processes.  Tasks stay pure functions of their inputs, so the counts are the same
+on any backend with any number of workers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+from penaltyzoo.core.outcomes import MISSES
+from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.league.backends import Backend, SerialBackend
+from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
+
+
+@dataclass(frozen=True)
+class Cell:
+    """Trials of one keeper against one kicker, with the seed of their match."""
+
+    keeper: AgentPayload
+    kicker: AgentPayload
+    trials: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class Counts:
+    trials: int
+    saves: int         # non-goals: every shot that does not go in counts for the keeper
+    misses: int        # wide, over the line outside the posts, or off a post
+
+
+def count_task(task: Task) -> list[Counts]:
+    """A worker: the task's matches as counts, in match order."""
+    result = run_task(task)
+    out = []
+    for match in sorted(result.matches, key=lambda m: m.index):
+        rows = match.rows
+        out.append(Counts(len(rows), sum(r["outcome"] != "goal" for r in rows),
+                          sum(r["outcome"] in MISSES for r in rows)))
+    return out
+
+
+def _chunks(items: Sequence[Any], size: int) -> list[Sequence[Any]]:
+    return [items[i:i + size] for i in range(0, len(items), size)]
+
+
+def play_cells(env_kwargs: Mapping[str, Any], cells: Sequence[Cell], backend: Backend | None,
+               tick: Callable[[int], None] | None = None) -> list[Counts]:
+    """Every cell's counts, in the order of ``cells``: one evaluation task per keeper with its
+    cells as matches, on ``backend`` (serial when None).  ``tick(trials)`` after each batch of
+    tasks (a progress bar's update)."""
+    backend = backend or SerialBackend()
+    by_keeper: dict[str, list[int]] = {}
+    for i, cell in enumerate(cells):
+        by_keeper.setdefault(cell.keeper.label, []).append(i)
+    tasks, order = [], []
+    for label, members in by_keeper.items():
+        plans = tuple(MatchPlan(k, cells[i].kicker, cells[i].seed, cells[i].trials)
+                      for k, i in enumerate(members))
+        tasks.append(Task(f"measure/{label}", dict(env_kwargs), "keeper",
+                          cells[members[0]].keeper, False, plans))
+        order.append(members)
+    out: list[Counts | None] = [None] * len(cells)
+    # batches of a few tasks per worker, so that progress shows and the workers stay busy
+    for batch in _chunks(list(range(len(tasks))), max(1, 2 * backend.workers)):
+        results = backend.map(count_task, [tasks[t] for t in batch])
+        for t, counts in zip(batch, results, strict=True):
+            for i, c in zip(order[t], counts, strict=True):
+                out[i] = c
+            if tick is not None:
+                tick(sum(c.trials for c in counts))
+    return out  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Trained:
+    """A keeper trained against one opponent: its checkpoint and its save rate in each stretch
+    of its training (a learning curve)."""
+
+    checkpoint: bytes
+    curve: list[Counts]
+    stats: dict[str, Any]
+
+
+def train_task(task: Task) -> Trained:
+    """A worker: the learning task's checkpoint and counts, without its records."""
+    result = run_task(task)
+    curve = [Counts(len(m.rows), sum(r["outcome"] != "goal" for r in m.rows),
+                    sum(r["outcome"] in MISSES for r in m.rows))
+             for m in sorted(result.matches, key=lambda m: m.index)]
+    return Trained(result.checkpoint, curve, result.stats)
+
+
+def train_keeper(env_kwargs: Mapping[str, Any], keeper: AgentPayload, opponent: AgentPayload,
+                 trials: int, seeds: Callable[[int], int], backend: Backend | None,
+                 stretch: int = 5000) -> Trained:
+    """Train ``keeper`` from its payload against ``opponent`` for ``trials`` trials, in
+    stretches of ``stretch`` trials whose seeds are ``seeds(k)``; one task, on one worker."""
+    if trials < 1:
+        raise ValueError(f"training trials must be at least 1, got {trials!r}")
+    sizes = [min(stretch, trials - s) for s in range(0, trials, stretch)]
+    plans = tuple(MatchPlan(k, opponent, seeds(k), n) for k, n in enumerate(sizes))
+    task = Task(f"train/{keeper.label}", dict(env_kwargs), "keeper", keeper, True, plans)
+    return (backend or SerialBackend()).map(train_task, [task])[0]
+
+
+def learned_response(env_kwargs: Mapping[str, Any], keeper: AgentPayload,
+                     opponent: AgentPayload, train_trials: int, eval_trials: int, seed: int,
+                     backend: Backend | None) -> dict[str, Any]:
+    """A keeper trained from its payload against ``opponent`` for ``train_trials`` trials, then
+    evaluated frozen against it for ``eval_trials``: the counts of both, as plain data.  Seeds
+    derive from ``seed`` by name."""
+    trained = train_keeper(env_kwargs, keeper, opponent, train_trials,
+                           lambda k: derive_seed(seed, "train", k), backend)
+    frozen = replace(keeper, label=f"{keeper.label}-trained", checkpoint=trained.checkpoint)
+    (counts,) = play_cells(env_kwargs, [Cell(frozen, opponent, eval_trials,
+                                             derive_seed(seed, "eval"))], backend)
+    return {"keeper": keeper.spec, "args": dict(keeper.args), "opponent": opponent.label,
+            "train_trials": train_trials, "seed": seed,
+            "curve": [[c.trials, c.saves] for c in trained.curve],
+            "eval": {"trials": counts.trials, "saves": counts.saves, "misses": counts.misses},
+            "stats": trained.stats}
