@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from penaltyzoo.cli import game_value
+from penaltyzoo.cli import game_value, league_eval
 from penaltyzoo.cli.common import command_line, print_summary
 from penaltyzoo.core.seeds import derive_seed
 
@@ -304,6 +304,7 @@ def build_parser() -> argparse.ArgumentParser:
     from penaltyzoo.cli.league import add_league_parser
 
     add_league_parser(sub)
+    league_eval.add_parser(sub)
     game_value.add_parser(sub)
     return parser
 

@@ -12,10 +12,17 @@ reward exactly as it adds a kicker::
 A registry may also accept ``module:attribute`` for objects not registered at all (the agent
 registries do: ``my_kickers:OpenCorner``).  Every object is checked by the registry's
 ``check`` before it is returned, so a wrong plug-in fails with a message naming it, not later.
+
+A registered factory that names a keyword in its ``spec_argument`` attribute also takes an
+argument in the spec itself, after a colon: ``league:runs/league-small-seed0`` is the factory
+registered as ``league`` with ``run_dir = "runs/league-small-seed0"``.  A spec splits there only
+when the part before the colon is such a name, so ``module:attribute`` keeps its meaning for
+every other module.
 """
 
 from __future__ import annotations
 
+import functools
 import importlib
 from collections.abc import Callable, Iterator, Mapping
 from importlib.metadata import EntryPoint, entry_points
@@ -77,11 +84,29 @@ class Registry(Generic[T]):
         eps = self._entry_points()
         if name in eps:
             return self._checked(name, self._load_entry_point(name, eps[name]))
+        with_argument = self._with_argument(name)
+        if with_argument is not None:
+            return with_argument
         if self.allow_module_path and ":" in name:
             return self._checked(name, self._load_module_path(name))
         hint = "; or give 'module:Class'" if self.allow_module_path else ""
         raise ValueError(f"unknown {self.kind} {name!r}; {self.listing}: "
                          f"{', '.join(self.names())}{hint}")
+
+    def _with_argument(self, spec: str) -> T | None:
+        """``name:argument`` where ``name`` is registered with a ``spec_argument``: the factory
+        with that keyword bound to the argument (None for any other spec)."""
+        name, colon, argument = spec.partition(":")
+        if not colon or not name or name not in self.names():
+            return None
+        obj = self.get(name)
+        keyword = getattr(obj, "spec_argument", None)
+        if not isinstance(keyword, str):
+            return None
+        if not argument:
+            raise ValueError(f"{self.kind} spec {spec!r}: {name!r} needs an argument after the "
+                             f"colon ({keyword})")
+        return functools.partial(obj, **{keyword: argument})  # type: ignore[return-value]
 
     def _load_entry_point(self, name: str, ep: EntryPoint) -> object:
         try:

@@ -215,7 +215,9 @@ def registered_names(role: str) -> list[str]:
 
 
 def resolve(spec: str, role: str) -> Callable[..., Any]:
-    """The factory a spec names, or a ``ValueError`` that lists the valid names."""
+    """The factory a spec names (a registered name, ``module:Class``, or a registered name that
+    takes an argument, a colon and the argument: ``league:RUN_DIR``), or a ``ValueError`` that
+    lists the valid names."""
     registry = agent_registry(role)
     if not isinstance(spec, str) or not spec:
         raise ValueError(f"{role} spec must be a non-empty string, got {spec!r}")

@@ -1,0 +1,68 @@
+"""``penaltyzoo league-eval RUN_DIR``: a finished league's Nash keeper and Nash kicker against
+independent best responses, and their NashConv (:mod:`penaltyzoo.league.exploitability`).
+
+    penaltyzoo league-eval runs/league-small-seed0
+    penaltyzoo league-eval runs/league-seed1 --dqn-trials 50000 --workers 2
+
+Prints the table and writes ``RUN_DIR/league-eval.json`` and ``RUN_DIR/league-eval.md``; the
+measurements are kept in ``RUN_DIR/league-eval/``, so the command resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from penaltyzoo.analysis.report_kit import render_markdown
+from penaltyzoo.cli.common import command_line
+from penaltyzoo.core.files import atomic_write_json, atomic_write_text
+from penaltyzoo.core.provenance import header_lines, provenance
+from penaltyzoo.league.backends import make_backend
+from penaltyzoo.league.exploitability import measure_league, nash_conv_table
+from penaltyzoo.league.exploitability_report import league_eval_blocks, summary_lines
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """The ``league-eval`` subcommand."""
+    p = subparsers.add_parser("league-eval", help="a league's Nash keeper and kicker against "
+                              "independent best responses: NashConv with intervals")
+    p.add_argument("run_dir", type=Path, help="a league folder (finished, or as it stands)")
+    p.add_argument("--shot-trials", type=int, default=2000,
+                   help="trials of each pure shot against the Nash keeper (default 2000)")
+    p.add_argument("--plan-trials", type=int, default=2000,
+                   help="trials of each run-up plan against the Nash kicker (default 2000)")
+    p.add_argument("--mixture-trials", type=int, default=4000,
+                   help="trials of the Nash keeper against the Nash kicker (default 4000)")
+    p.add_argument("--dqn-trials", type=int, help="training budget of the fresh keeper "
+                   "(default: what the league's main keeper learner had; 0: none)")
+    p.add_argument("--dqn-eval-trials", type=int, default=2000,
+                   help="greedy trials of the fresh keeper (default 2000)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the measurements (default 0)")
+    p.add_argument("--backend", choices=["serial", "local", "ray"], default="local")
+    p.add_argument("--workers", type=int, default=2, help="worker processes / Ray CPUs")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Measure, print the table, write the JSON and the markdown into the league folder."""
+    for name in ("shot_trials", "plan_trials", "mixture_trials", "dqn_eval_trials"):
+        if getattr(args, name) < 1:
+            raise ValueError(f"--{name.replace('_', '-')} must be at least 1, got "
+                             f"{getattr(args, name)}")
+    with make_backend(args.backend, args.workers) as backend:
+        m = measure_league(args.run_dir, shot_trials=args.shot_trials,
+                           plan_trials=args.plan_trials, mixture_trials=args.mixture_trials,
+                           dqn_trials=args.dqn_trials, dqn_eval_trials=args.dqn_eval_trials,
+                           seed=args.seed, backend=backend,
+                           progress=False if args.no_progress else None)
+    t = nash_conv_table(m)
+    prov = provenance(command_line(), args.seed)
+    print(f"league {m['run_dir']}")
+    print("\n".join(summary_lines(t)))
+    json_path = atomic_write_json(args.run_dir / "league-eval.json",
+                                  {"measurements": m, "results": t, "provenance": prov})
+    md = "\n".join(header_lines(prov)) + "\n\n" + render_markdown(league_eval_blocks(m, t))
+    md_path = atomic_write_text(args.run_dir / "league-eval.md", md)
+    print(f"written: {json_path}, {md_path}")
+    return 0
