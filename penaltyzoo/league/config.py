@@ -19,6 +19,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.train.config import AgentSpec, _format_errors, check_env_keys
 
 if sys.version_info >= (3, 11):
@@ -229,6 +230,8 @@ def parse_league_config(data: Mapping[str, Any], source: str = "<league config>"
                 agent = build_agent(m.spec, population, env, 0, **m.args)
                 if m.checkpoint is not None:
                     agent.load(m.checkpoint)
+                if population == "kicker":          # here, not after the workers' set-up
+                    check_kicker_action(agent, env)
             except (ValueError, TypeError, FileNotFoundError) as err:
                 raise ValueError(f"invalid league config {source}: {population}s member "
                                  f"{m.name!r}: {err}") from None
