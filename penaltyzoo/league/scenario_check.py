@@ -8,16 +8,16 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.gametheory import payoff_matrix, solve_zero_sum
-from penaltyzoo.core.outcomes import MISSES
+from penaltyzoo.analysis.gametheory import Payoff, solve_zero_sum
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
-from penaltyzoo.league.backends import SerialBackend
-from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
+from penaltyzoo.league.measure import Cell, play_cells
+from penaltyzoo.league.tasks import AgentPayload
 from penaltyzoo.play.agent import build_agent
 
 
@@ -58,18 +58,17 @@ def check_scenario(name: str = "contested", trials: int = 200, seed: int = 0,
     kickers.append(AgentPayload("spread[-30,30]", "spread", {"angle_range": [-30, 30]}, None))
     for payload in keepers:                 # fail here, not in a worker, on a bad spec
         build_agent(payload.spec, "keeper", env, 0, **payload.args)
-    tasks = []
-    for i, keeper in enumerate(keepers):
-        matches = tuple(MatchPlan(j, kicker, derive_seed(seed, "scenario", name, i, j), trials)
-                        for j, kicker in enumerate(kickers))
-        tasks.append(Task(f"scenario/{i}", env_kwargs, "keeper", keeper, False, matches))
-    results = (backend or SerialBackend()).map(run_task, tasks)
-    rows = [{**row, "keeper": match.keeper, "kicker": match.kicker}
-            for result in results for match in result.matches for row in match.rows]
-    df = pd.DataFrame(rows)
-    payoff = payoff_matrix(df)
-    missed = df["outcome"].isin(sorted(MISSES))
-    miss = missed.groupby(df["kicker"], sort=False).mean().reindex(payoff.rate.columns)
+    cells = [Cell(keeper, kicker, trials, derive_seed(seed, "scenario", name, i, j))
+             for i, keeper in enumerate(keepers) for j, kicker in enumerate(kickers)]
+    counts = play_cells(env_kwargs, cells, backend)
+    shape = (len(keepers), len(kickers))
+    frame = {"index": pd.Index([k.label for k in keepers], name="keeper"),
+             "columns": pd.Index([k.label for k in kickers], name="kicker")}
+    n = pd.DataFrame(np.reshape([c.trials for c in counts], shape), **frame)
+    saves = pd.DataFrame(np.reshape([c.saves for c in counts], shape), **frame)
+    misses = np.reshape([c.misses for c in counts], shape).sum(axis=0)
+    payoff = Payoff(rate=(saves / n).astype(float), n=n, saves=saves)
+    miss = pd.Series(misses / n.sum(axis=0).to_numpy(), index=frame["columns"])
     keeper_mix, kicker_mix, value = solve_zero_sum(payoff.rate)
     worst_for_keeper = payoff.rate.min(axis=1)
     worst_for_kicker = payoff.rate.max(axis=0)
