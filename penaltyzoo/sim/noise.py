@@ -1,9 +1,8 @@
-"""The simulator's randomness: which of rcssserver's noise sources are on (:class:`Noise`), and
-the draws, taken from the env's seeded generator (:class:`Uniforms`).
+"""rcssserver's noise: which sources are on, and the uniform draws they are made of.
 
-Every draw of a trial comes from one stream, in the order the cycle makes them, so a seeded reset
-replays a trial exactly.  A rule that is off draws nothing, which keeps the stream of a preset
-without it what it was.
+Every draw comes from the env's seeded generator, taken in blocks for speed; the sequence is a
+pure function of the generator's state, so a seeded reset replays a trial exactly.  A rule that
+is off draws nothing, which keeps the stream of a preset without it what it was.
 """
 
 from __future__ import annotations

@@ -374,26 +374,3 @@ class Simulator:
             "truncated": truncated,
             "preset": self.preset.name,
         }
-
-    # ------------------------------------------------------------------ geometry helpers
-    def predicted_crossing(self) -> tuple[float, float]:
-        """With noise off, where (y) and in how many cycles the ball meets the goal line."""
-        return predict_crossing(self.preset, self.bx, self.by, *self.ball_vel)
-
-
-def predict_crossing(preset: Preset, bx: float, by: float, vx: float, vy: float
-                     ) -> tuple[float, float]:
-    """(y, cycles) at which a ball at (bx, by) moving (vx, vy) m/cycle crosses x = 0.
-
-    Uses rcssserver's closed form: after n cycles the ball has moved v (1 - d^n)/(1 - d).
-    Returns (nan, inf) when it stops first or moves away from the goal.
-    """
-    if vx >= 0.0:
-        return math.nan, math.inf
-    d = preset.ball_decay
-    need = bx / -vx                     # (1 - d^n)/(1 - d) must reach this
-    frac = 1.0 - need * (1.0 - d)
-    if frac <= 0.0:
-        return math.nan, math.inf
-    n = math.log(frac) / math.log(d)
-    return by + vy * need, n

@@ -22,10 +22,7 @@ from penaltyzoo.league.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.exploitability_report import league_eval_blocks, summary_lines
 
 
-def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    """The ``league-eval`` subcommand."""
-    p = subparsers.add_parser("league-eval", help="a league's Nash keeper and kicker against "
-                              "independent best responses: NashConv with intervals")
+def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dir", type=Path, help="a league folder (finished, or as it stands)")
     p.add_argument("--shot-trials", type=int, default=2000,
                    help="trials of each pure shot against the Nash keeper (default 2000)")
@@ -41,7 +38,6 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--backend", choices=["serial", "local", "ray"], default="local")
     p.add_argument("--workers", type=int, default=2, help="worker processes / Ray CPUs")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
-    p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
