@@ -21,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from penaltyzoo.core.toml import read_toml
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, scenario_env
+from penaltyzoo.league.meta_strategy import META_STRATEGIES
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import AgentSpec, check_env_keys, format_validation_errors
@@ -42,7 +43,13 @@ class Matchmaking(_Strict):
     the learner's win rate ``x`` against each entry (over its last ``pfsp_window`` matches with
     it; 0.5 before the first): AlphaStar's ``hard`` = ``(1 - x)^pfsp_p`` or ``variance`` =
     ``x (1 - x)``.  Modes with no candidate are dropped and the rest renormalised.
+
+    ``meta_strategy``: ``pfsp`` draws by these proportions; ``self_play`` (latest against
+    latest), ``fictitious`` (uniform over the pool) and ``psro`` (the pool's Nash mixture in the
+    payoff matrix) ignore them (:mod:`penaltyzoo.league.meta_strategy`).
     """
+
+    meta_strategy: Literal[META_STRATEGIES] = "pfsp"  # type: ignore[valid-type]
 
     self_play: float = Field(0.5, ge=0.0)
     uniform: float = Field(0.0, ge=0.0)

@@ -48,6 +48,7 @@ from typing import Any
 from penaltyzoo.league.backends import Backend, make_backend
 from penaltyzoo.league.config import LeagueConfig, load_league_config
 from penaltyzoo.league.generation import MatchIds, Planner
+from penaltyzoo.league.meta_strategy import training_mixture
 from penaltyzoo.league.metrics import summarise
 from penaltyzoo.league.progress import league_bar, show_progress
 from penaltyzoo.league.results import Results, take_snapshots
@@ -175,6 +176,7 @@ class League:
         data = self.state.data
         g = data["generation"]
         tasks, ids = self.planner.generation(self.state, g)
+        self._note_training_mixtures(g)
         results = backend.map(run_task, tasks)
         shares: dict[str, list[int]] = {}
         owners = list(self.state.learners)      # the first tasks are the learners', in order
@@ -186,6 +188,19 @@ class League:
         take_snapshots(self.state, self.cfg, g + 1, shares, self.store)
         if g + 1 >= self.cfg.league.generations:
             data["stage"] = FINAL_PHASE
+
+    def _note_training_mixtures(self, g: int) -> None:
+        """state.json's ``training_mixtures``: for each psro learner, the distribution over the
+        other population it trains against in generation ``g`` (the report sets each new
+        snapshot against it).  Other meta-strategies leave the state as it was."""
+        for learner in self.state.learners:
+            meta = self.cfg.matchmaking_of(learner.name).meta_strategy
+            _, pool = self.planner.candidates(learner, self.state)
+            mix = training_mixture(meta, self.state.entries, self.state.data["payoff"],
+                                   learner.population, pool)
+            if mix is not None:
+                self.state.data.setdefault("training_mixtures", {}).setdefault(
+                    learner.name, []).append({"generation": g, "mixture": mix})
 
     def _closing(self, backend: Backend) -> None:
         """After the last generation: evaluate the pairs the last snapshots made."""

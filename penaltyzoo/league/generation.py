@@ -17,7 +17,8 @@ import numpy as np
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.league.config import LeagueConfig
 from penaltyzoo.league.entries import Entry, Learner, other
-from penaltyzoo.league.matchmaking import Pick, choose_opponents
+from penaltyzoo.league.matchmaking import Pick
+from penaltyzoo.league.meta_strategy import meta_picks, nash_of_pool
 from penaltyzoo.league.state import CheckpointStore, LeagueState
 from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task
 
@@ -67,9 +68,10 @@ class Planner:
         latest, pool = self.candidates(learner, state)
         rng = np.random.default_rng(derive_seed(self.seed, "matchmaking", generation,
                                                 learner.name))
-        return choose_opponents(rng, self.cfg.league.matches_per_generation, mm.model_dump(),
-                                latest, pool, state.win_rates[learner.name].rate,
-                                mm.pfsp_weighting, mm.pfsp_p)
+        return meta_picks(mm.meta_strategy, rng, self.cfg.league.matches_per_generation,
+                          mm.model_dump(), latest, pool, state.win_rates[learner.name].rate,
+                          lambda: nash_of_pool(state.entries, state.data["payoff"],
+                                               other(learner.population)))
 
     def generation(self, state: LeagueState, generation: int) -> tuple[list[Task], MatchIds]:
         """Generation ``generation``'s tasks: the learners' (in order), then the evaluations;
