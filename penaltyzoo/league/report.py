@@ -34,6 +34,9 @@ from penaltyzoo.analysis.report_kit import (
 )
 from penaltyzoo.analysis.tables import side_table
 from penaltyzoo.core.provenance import header_lines
+from penaltyzoo.league.config import load_league_config
+from penaltyzoo.league.report_equilibrium import equilibrium_blocks
+from penaltyzoo.league.verdict import reference_value
 from penaltyzoo.play.records import read_records
 
 Summary = Mapping[str, Any]
@@ -361,7 +364,9 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
     s, entries, records = _saved(run_dir)
     out = Path(out_dir) if out_dir else run_dir
     out.mkdir(parents=True, exist_ok=True)
-    blocks = _opening(s) + _headline(s) + _over_the_run(s, out)
+    blocks = _opening(s) + _headline(s)
+    gv = reference_value(load_league_config(run_dir / "config.toml").resolved_env())
+    blocks += equilibrium_blocks(run_dir, s, records, gv) + _over_the_run(s, out)
     blocks += _payoff_section(s, entries, out) + _ratings(s)
     if "scenario_check" in s:
         blocks += _scenario_blocks(s["scenario_check"])

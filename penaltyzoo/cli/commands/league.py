@@ -14,6 +14,7 @@ from penaltyzoo.cli.common import command_line
 from penaltyzoo.league.config import load_league_config
 from penaltyzoo.league.coordinator import League, default_league_dir
 from penaltyzoo.league.report import write_league_report
+from penaltyzoo.league.verdict import reference_value, verdict_lines
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -46,17 +47,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"interrupted after generation {summary['generation']}; resume with: "
               f"{summary['resume']}")
         return 130
-    h = summary["headline"]
-    parts = [f"league {summary['run_dir']}: value {_num(h.get('value'))}"]
-    for side in ("keeper", "kicker"):
-        if h.get(f"latest_{side}"):
-            parts.append(f"latest {side} {h[f'latest_{side}']} exploitability "
-                         f"{_num(h.get(f'latest_{side}_exploitability'))}")
-    print("; ".join(parts))
+    wall = summary.get("wall_seconds")
+    print(f"league {summary['run_dir']}: {summary['generations']} generations, "
+          f"{summary['trials']} trials" + (f", {wall / 60:.1f} min" if wall else ""))
+    for line in verdict_lines(summary, reference_value(cfg.resolved_env())):
+        print(f"  {line}")
     if args.report:
         print(f"report: {write_league_report(out, args.report)}")
     return 0
 
-
-def _num(x: float | None) -> str:
-    return "n/a" if x is None else f"{x:.3f}"
