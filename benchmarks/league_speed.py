@@ -8,7 +8,9 @@ a. evaluation: independent matches between frozen players (the oracle against ea
 b. league: whole generations of a league config (default ``configs/league-small.toml``, cut to
    ``--generations``): learners' tasks (one per learner, played while it learns) and the
    evaluations of new pairs.  A generation ends when its slowest task ends, so the speed-up is
-   bounded by the biggest learner's share of the work (Amdahl).
+   bounded by the biggest learner's share of the work (Amdahl).  Its wall time is broken down
+   by phase (``League.phase_seconds``): planning, the tasks on the backend (what parallelises),
+   applying results and snapshots, and committing state.json and the summary (serial).
 
 Every figure is matches per second; the ratio is 2 workers over 1.  Both runs of (b) give the
 same league (checked), as they must.
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import platform
 import sys
 import tempfile
@@ -61,15 +64,20 @@ def eval_workload(backend, matches: int, trials: int) -> float:
     return matches / (time.perf_counter() - start)
 
 
-def league_workload(backend, config: Path, generations: int, out: Path) -> tuple[float, int]:
-    """Matches per second of a league's generations; returns (rate, matches)."""
+def league_workload(backend, config: Path, generations: int, out: Path
+                    ) -> tuple[float, int, dict[str, float]]:
+    """Matches per second of a league's generations; returns (rate, matches, wall seconds by
+    phase: planning, the tasks on the backend, applying results, committing state)."""
     cfg = load_league_config(config, {"league": {"generations": generations}})
     start = time.perf_counter()
-    League(cfg, out, progress=False, backend=backend).run()
+    league = League(cfg, out, progress=False, backend=backend)
+    league.run()
     elapsed = time.perf_counter() - start
     df = read_records(out)
     matches = int(df.groupby(["phase", "match"]).ngroups)
-    return matches / elapsed, matches
+    phases = dict(league.phase_seconds)
+    phases["other"] = elapsed - sum(phases.values())
+    return matches / elapsed, matches, phases
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,14 +89,15 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     results: dict[str, dict[str, float]] = {"evaluation": {}, "league": {}}
+    phases: dict[str, dict[str, float]] = {}
     with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:
         for workers in (1, 2):
             with LocalBackend(workers) as backend:
                 _warm(backend)
                 results["evaluation"][str(workers)] = eval_workload(
                     backend, args.eval_matches, args.eval_trials)
-                rate, matches = league_workload(backend, args.config, args.generations,
-                                                Path(tmp) / f"w{workers}")
+                rate, matches, phases[str(workers)] = league_workload(
+                    backend, args.config, args.generations, Path(tmp) / f"w{workers}")
                 results["league"][str(workers)] = rate
         a = read_records(Path(tmp) / "w1").drop(columns=["run"])
         b = read_records(Path(tmp) / "w2").drop(columns=["run"])
@@ -98,10 +107,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'workload':<12}{'1 worker':>12}{'2 workers':>12}{'ratio':>8}   (matches/s)")
     for name, r in results.items():
         print(f"{name:<12}{r['1']:>12.2f}{r['2']:>12.2f}{r['ratio']:>8.2f}")
+    print(f"{'league phase':<12}{'1 worker':>12}{'2 workers':>12}{'ratio':>8}   (seconds)")
+    for phase in phases["1"]:
+        one, two = phases["1"][phase], phases["2"][phase]
+        print(f"{phase:<12}{one:>12.2f}{two:>12.2f}{one / two if two else math.nan:>8.2f}")
     print(f"league: {matches} matches over {args.generations} generations of {args.config.name}; "
           f"same records with 1 and 2 workers: {same}")
-    print(json.dumps({"results": results, "same_league": same, "python": platform.python_version(),
-                      "machine": platform.machine(), "argv": sys.argv[1:]}))
+    print(json.dumps({"results": results, "phases": phases, "same_league": same,
+                      "python": platform.python_version(), "machine": platform.machine(),
+                      "argv": sys.argv[1:]}))
     return 0 if same else 1
 
 

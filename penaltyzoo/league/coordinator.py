@@ -59,6 +59,9 @@ from penaltyzoo.train.config import config_to_dict
 from penaltyzoo.train.run_folder import RunFolder, StopFlag, comparable
 
 FINAL_PHASE = "final"
+# where a generation's wall time goes: planning its tasks, the tasks on the backend, applying
+# their results and snapshots, writing state.json (with the summary at the end)
+PHASES = ("plan", "tasks", "apply", "commit")
 
 
 def _saved_config(path: Path) -> dict[str, Any]:
@@ -95,6 +98,8 @@ class League:
         self.folder = RunFolder(self.dir, "league", "league", STATE_VERSION, kind="league")
         self.store = CheckpointStore(self.folder)
         self.planner = Planner(cfg, self.seed, self.env_kwargs, self.store)
+        # wall seconds by phase in this process (not saved: benchmarks/league_speed.py reads it)
+        self.phase_seconds = dict.fromkeys(PHASES, 0.0)
 
     def _resolved(self) -> dict[str, Any]:
         d = config_to_dict(self.cfg)
@@ -126,9 +131,11 @@ class League:
                 return self._interrupted()
             self.writer.close()
             # done; the summary last, so a league stopped while writing it just writes it again
+            t0 = time.perf_counter()
             summary = summarise(self.dir, self.cfg, self.state.data, self.seed, self.command,
                                 backend)
             self.folder.write_summary(summary)
+            self._time(commit=time.perf_counter() - t0)
             return summary
         finally:
             self.writer.close()
@@ -156,10 +163,12 @@ class League:
     def _commit(self) -> None:
         """state.json (atomically) after the generation's records and checkpoints, then remove
         the checkpoints nothing refers to any more."""
+        t0 = time.perf_counter()
         data = self.state.to_dict()
         data["wall_seconds"] = data.get("wall_seconds", 0.0) + self._lap()
         self.folder.write_state(data)
         self.store.prune(self.state.checkpoints())
+        self._time(commit=time.perf_counter() - t0)
 
     def _lap(self) -> float:
         now = time.perf_counter()
@@ -175,9 +184,12 @@ class League:
     def _generation(self, backend: Backend) -> None:
         data = self.state.data
         g = data["generation"]
+        t0 = time.perf_counter()
         tasks, ids = self.planner.generation(self.state, g)
         self._note_training_mixtures(g)
+        t1 = time.perf_counter()
         results = backend.map(run_task, tasks)
+        t2 = time.perf_counter()
         shares: dict[str, list[int]] = {}
         owners = list(self.state.learners)      # the first tasks are the learners', in order
         for i, (task, result) in enumerate(zip(tasks, results, strict=True)):
@@ -188,6 +200,11 @@ class League:
         take_snapshots(self.state, self.cfg, g + 1, shares, self.store)
         if g + 1 >= self.cfg.league.generations:
             data["stage"] = FINAL_PHASE
+        self._time(plan=t1 - t0, tasks=t2 - t1, apply=time.perf_counter() - t2)
+
+    def _time(self, **seconds: float) -> None:
+        for phase, s in seconds.items():
+            self.phase_seconds[phase] += s
 
     def _note_training_mixtures(self, g: int) -> None:
         """state.json's ``training_mixtures``: for each psro learner, the distribution over the
@@ -205,8 +222,12 @@ class League:
     def _closing(self, backend: Backend) -> None:
         """After the last generation: evaluate the pairs the last snapshots made."""
         ids: MatchIds = {}
+        t0 = time.perf_counter()
         tasks: list[Task] = self.planner.evaluations(self.state, FINAL_PHASE, 0, ids)
+        t1 = time.perf_counter()
         results = backend.map(run_task, tasks)
+        t2 = time.perf_counter()
         for task, result in zip(tasks, results, strict=True):
             self.results.apply(task, result, FINAL_PHASE, self.state.data["generation"], ids)
         self.state.data["stage"] = "done"
+        self._time(plan=t1 - t0, tasks=t2 - t1, apply=time.perf_counter() - t2)
