@@ -15,6 +15,7 @@ from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.report_equilibrium import grid_best_response, shot_distribution
 from penaltyzoo.league.verdict import reference_value, verdict_lines
 from penaltyzoo.studies.league_study import over_seeds, study_config
+from penaltyzoo.studies.league_study_report import meta_table, targets_verdict
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOTS = ["shot[-22.6,70]", "shot[+22.6,70]"]
@@ -90,3 +91,14 @@ def test_over_seeds_gives_the_mean_and_a_t_interval():
     s = over_seeds(rows, "x").loc[("c", "psro")]
     assert s["mean"] == pytest.approx(0.2) and s["seeds"] == 3
     assert s["high"] - s["mean"] == pytest.approx(4.302653 * 0.1 / np.sqrt(3), rel=1e-5)
+
+
+def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
+    rows = pd.DataFrame({"config": ["c"] * 4, "meta": ["psro", "psro", "pfsp", "pfsp"],
+                         "seed": [1, 2, 1, 2], "nash_conv": [0.02, 0.01, 0.2, 0.02],
+                         "kicker_best_response": [0.445, 0.44, 0.3, 0.45],
+                         "wall_seconds": [60.0, 120.0, 60.0, 60.0]})
+    t = meta_table(rows, tiny_game())            # V_grid 45%: at least 44% and NashConv <= 3
+    assert list(t["targets met"]) == ["2 of 2 seeds", "1 of 2 seeds"]
+    assert t["wall time (min)"][0].startswith("1.5 [")
+    assert "reached by psro;" in targets_verdict(t)

@@ -43,6 +43,9 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "league-eval": ("penaltyzoo.cli.commands.league_eval",
                     "a league's Nash keeper and kicker against independent best responses: "
                     "NashConv with intervals"),
+    "league-study": ("penaltyzoo.cli.commands.league_study",
+                     "every meta-strategy on league configs under several seeds, their NashConv; "
+                     "results/league.md"),
     "game-value": ("penaltyzoo.cli.commands.game_value",
                    "the value of a league config's game without learning (V_grid), its "
                    "mixtures and checks; docs/scenarios.md"),

@@ -1,0 +1,142 @@
+"""The league study (``results/league.md``): each meta-strategy of
+:mod:`penaltyzoo.league.meta_strategy` run on a league config under several seeds at the same
+trial budget, each league's Nash mixtures measured against independent best responses
+(:func:`penaltyzoo.league.exploitability.measure_league`), and the figures set beside the game's
+value without learning (``V_grid``, docs/scenarios.json).
+
+    penaltyzoo league-study configs/league.toml --seeds 3
+
+Every league and every measurement is kept under ``--runs``, so the command resumes where it
+stopped.  A ``psro`` league snapshots its learners every generation (PSRO adds a policy each
+iteration); every meta-strategy plays the same training trials.
+
+Beside the measured NashConv, each league's curve over training is estimated without new
+trials: at each generation, the grid's best plan against the league's Nash kicker then (the
+grid's rows weighted by each kicker's evaluated shots) less the Nash keeper's worst save rate
+against any evaluated kicker (every pure shot, with probes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from penaltyzoo.league.backends import Backend
+from penaltyzoo.league.config import LeagueConfig, load_league_config
+from penaltyzoo.league.coordinator import League
+from penaltyzoo.league.exploitability import measure_league, nash_conv_table
+from penaltyzoo.league.game_solution import GameValue
+from penaltyzoo.league.meta_strategy import META_STRATEGIES
+from penaltyzoo.league.metrics import league_game
+from penaltyzoo.league.report_equilibrium import grid_best_response
+from penaltyzoo.league.saved import SavedLeague
+from penaltyzoo.play.records import read_records
+
+
+@dataclass(frozen=True)
+class Budget:
+    """The measurement budget of each league (``penaltyzoo league-eval``'s options)."""
+
+    shot_trials: int = 2000
+    plan_trials: int = 2000
+    mixture_trials: int = 4000
+    dqn_trials: int | None = None        # None: what the league's main keeper learner had
+    dqn_eval_trials: int = 2000
+
+
+def study_config(path: str | Path, meta: str, seed: int, generations: int | None = None
+                 ) -> LeagueConfig:
+    """``path``'s league with meta-strategy ``meta`` and seed ``seed`` (and ``generations``,
+    for a smaller study)."""
+    base = load_league_config(path)
+    overrides: dict[str, Any] = {"seed": seed, "name": f"{base.name}-{meta}",
+                                 "matchmaking": {"meta_strategy": meta}}
+    if meta == "psro":
+        overrides["snapshots"] = {"every": 1}
+    if generations is not None:
+        overrides["league"] = {"generations": generations}
+    return load_league_config(path, overrides)
+
+
+def nash_conv_curve(run_dir: Path, gv: GameValue) -> list[dict[str, float]]:
+    """The estimated NashConv after each generation an entry joined, against training trials
+    so far (see the module's docstring)."""
+    league = SavedLeague(run_dir)
+    entries, payoff = league.state["entries"], league.state["payoff"]
+    records = read_records(run_dir)
+    train = records[records["kind"] == "train"]
+    rows = []
+    for g in sorted({int(e["generation"]) for e in entries}):
+        game = league_game(entries, payoff, upto=g)
+        if not game:
+            continue
+        _, best = grid_best_response(gv, records, game["kicker_mix"])
+        rows.append({"generation": g, "trials": int((train["generation"] < g).sum()),
+                     "nash_conv": best - game["keeper_mix_worst_case_all"]})
+    return rows
+
+
+def _row(cfg: LeagueConfig, meta: str, seed: int, run_dir: Path, t: dict[str, Any],
+         summary: dict[str, Any]) -> dict[str, Any]:
+    return {"config": cfg.name.removesuffix(f"-{meta}"), "scenario": cfg.scenario or "",
+            "meta": meta, "seed": seed, "run_dir": str(run_dir),
+            "trials": summary["trials"], "wall_seconds": summary.get("wall_seconds"),
+            "league_value": summary["headline"]["value"],
+            **{f"{k}{suffix}": t[k][part] for k in ("nash_conv", "kicker_best_response",
+                                                      "keeper_best_response", "mixture_value",
+                                                      "kicker_gain", "keeper_gain")
+               for suffix, part in (("", "value"), ("_low", "low"), ("_high", "high"))}}
+
+
+def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: Path,
+                     metas: Sequence[str] = META_STRATEGIES, generations: int | None = None,
+                     budget: Budget = Budget(), backend: Backend | None = None,
+                     reference: Callable[[LeagueConfig], GameValue | None] = lambda c: None,
+                     progress: bool = True, command: str = "",
+                     echo: Callable[[str], None] = print) -> dict[str, Any]:
+    """Every (config, meta, seed) league, its measurements and its curve; resumes from
+    ``runs``.  ``reference`` gives a config's measured ``V_grid`` (None: no curve)."""
+    rows, curves = [], []
+    for path in configs:
+        for meta in metas:
+            if meta not in META_STRATEGIES:
+                raise ValueError(f"unknown meta-strategy {meta!r}; valid: "
+                                 f"{', '.join(META_STRATEGIES)}")
+            for seed in seeds:
+                cfg = study_config(path, meta, seed, generations)
+                run_dir = runs / f"{cfg.name}-seed{seed}"
+                summary = League(cfg, run_dir, progress=progress, command=command,
+                                 backend=backend).run()
+                m = measure_league(run_dir, shot_trials=budget.shot_trials,
+                                   plan_trials=budget.plan_trials,
+                                   mixture_trials=budget.mixture_trials,
+                                   dqn_trials=budget.dqn_trials,
+                                   dqn_eval_trials=budget.dqn_eval_trials, seed=seed,
+                                   backend=backend, progress=progress)
+                row = _row(cfg, meta, seed, run_dir, nash_conv_table(m), summary)
+                rows.append(row)
+                echo(f"{cfg.name} seed {seed}: NashConv {100 * row['nash_conv']:.1f} pp, "
+                     f"guaranteed {100 * row['kicker_best_response']:.1f}%")
+                gv = reference(cfg)
+                if gv is not None:
+                    curves += [{"config": row["config"], "meta": meta, "seed": seed, **c}
+                               for c in nash_conv_curve(run_dir, gv)]
+    return {"rows": rows, "curves": curves}
+
+
+def over_seeds(rows: pd.DataFrame, column: str) -> pd.DataFrame:
+    """Mean and 95% t-interval over seeds of ``column``, per (config, meta)."""
+    def one(x: pd.Series) -> pd.Series:
+        x = x.dropna().to_numpy(dtype=float)
+        n = len(x)
+        half = (stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / np.sqrt(n)) if n > 1 else np.nan
+        return pd.Series({"mean": x.mean(), "low": x.mean() - half, "high": x.mean() + half,
+                          "seeds": n, "min": x.min(), "max": x.max()})
+
+    return rows.groupby(["config", "meta"], sort=False)[column].apply(one).unstack()

@@ -1,0 +1,139 @@
+"""``results/league.md`` from a league study's results (:mod:`penaltyzoo.studies.league_study`):
+per config, ``V_grid`` with its interval and mixtures, the meta-strategies' NashConv, guaranteed
+save rate and wall time over seeds, the issue's targets checked seed by seed, and the figure of
+NashConv against training trials."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from penaltyzoo.analysis.figures import pyplot, save_figure
+from penaltyzoo.analysis.report_kit import (
+    Block,
+    bullets,
+    heading,
+    image,
+    paragraph,
+    pct,
+    render_markdown,
+    table,
+)
+from penaltyzoo.core.files import atomic_write_json, atomic_write_text
+from penaltyzoo.core.provenance import header_lines
+from penaltyzoo.league.game_solution import GameValue
+from penaltyzoo.studies.league_study import over_seeds
+
+# issue 12's targets for the best meta-strategy, in every seed
+GUARANTEE_SLACK = 0.01     # guarantees at least V_grid minus 1 point against every pure shot
+NASH_CONV_MAX = 0.03       # NashConv at most 3 points
+
+
+def _mean_cell(stats: pd.Series, unit: str, scale: float = 100.0) -> str:
+    if stats["seeds"] > 1:
+        return (f"{scale * stats['mean']:.1f}{unit} [{scale * stats['low']:.1f}, "
+                f"{scale * stats['high']:.1f}]")
+    return f"{scale * stats['mean']:.1f}{unit} (1 seed)"
+
+
+def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
+    """One row per meta-strategy: mean [95% t-interval over seeds] of each figure, and whether
+    the targets hold in every seed."""
+    nash = over_seeds(rows, "nash_conv")
+    guar = over_seeds(rows, "kicker_best_response")
+    wall = over_seeds(rows, "wall_seconds")
+    out = []
+    for (config, meta), _ in nash.iterrows():
+        mine = rows[(rows["config"] == config) & (rows["meta"] == meta)]
+        row = {"meta-strategy": meta, "seeds": int(nash.loc[(config, meta), "seeds"]),
+               "NashConv (pp)": _mean_cell(nash.loc[(config, meta)], ""),
+               "Nash keeper's guaranteed save rate": _mean_cell(guar.loc[(config, meta)], "%"),
+               "wall time (min)": _mean_cell(wall.loc[(config, meta)], "", 1 / 60)}
+        if gv is not None:
+            ok = ((mine["kicker_best_response"] >= gv.value - GUARANTEE_SLACK)
+                  & (mine["nash_conv"] <= NASH_CONV_MAX))
+            row["targets met"] = f"{int(ok.sum())} of {len(mine)} seeds"
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def _per_seed(rows: pd.DataFrame) -> pd.DataFrame:
+    def iv(r: Mapping[str, Any], key: str) -> str:
+        return f"{pct(r[key])} [{pct(r[key + '_low'], 1, '')}, {pct(r[key + '_high'], 1, '')}]"
+
+    return pd.DataFrame([{"meta": r["meta"], "seed": r["seed"], "trials": r["trials"],
+                          "league value": pct(r["league_value"]),
+                          "guaranteed (worst pure shot)": iv(r, "kicker_best_response"),
+                          "best keeper response": iv(r, "keeper_best_response"),
+                          "NashConv": iv(r, "nash_conv")} for r in rows.to_dict("records")])
+
+
+def plot_curves(curves: pd.DataFrame, path: Path, title: str) -> Path:
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for meta, group in curves.groupby("meta", sort=False):
+        mean = group.groupby("trials")["nash_conv"].mean()
+        ax.plot(mean.index, 100 * mean.to_numpy(), marker="o", label=meta)
+    ax.set_xlabel("training trials")
+    ax.set_ylabel("estimated NashConv (pp)")
+    ax.set_title(title)
+    ax.axhline(100 * NASH_CONV_MAX, color="grey", linestyle=":", label="target")
+    ax.legend()
+    return save_figure(fig, path)
+
+
+def targets_verdict(table_: pd.DataFrame) -> str:
+    if "targets met" not in table_:
+        return "No V_grid measured for this game: the targets cannot be checked."
+    full = [r["meta-strategy"] for _, r in table_.iterrows()
+            if r["targets met"].split(" of ")[0] == r["targets met"].split(" of ")[1].split()[0]]
+    reached = ", ".join(full) if full else "none"
+    return (f"Targets (the Nash keeper guarantees at least V_grid - 1 point against every "
+            f"pure shot, and NashConv at most 3 points, in every seed): reached by {reached}; "
+            "the others fall short in the seeds counted.")
+
+
+def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
+                  gv: GameValue | None, out: Path) -> list[Block]:
+    blocks: list[Block] = [heading(2, f"`{config}`")]
+    if gv is not None:
+        lo, hi = gv.value_interval
+        mix = ", ".join(f"{k} {pct(w)}" for k, w in gv.keeper_mix.items() if w > 1e-3)
+        kmix = ", ".join(f"{k} {pct(w)}" for k, w in gv.kicker_mix.items() if w > 1e-3)
+        blocks.append(bullets([
+            f"`V_grid` ({gv.name}) = {pct(gv.value)} [{pct(lo, 1, '')}, {pct(hi, 1, '')}]: "
+            f"what scripted run-up plans guarantee (docs/scenarios.md)",
+            f"keeper's Nash mixture: {mix}", f"kicker's Nash mixture: {kmix}"]))
+    t = meta_table(rows, gv)
+    blocks += [paragraph("Mean over seeds [95% t-interval]. NashConv = the kicker's gain by "
+                         "its best pure shot against the Nash keeper plus the keeper's gain by "
+                         "its best response found (the scripted grid or a fresh DQN) against "
+                         "the Nash kicker; 0 is an exact equilibrium."), table(t),
+               paragraph(targets_verdict(t)), paragraph("Each league:"), table(_per_seed(rows))]
+    if not curves.empty:
+        name = f"league_nash_conv_{config}.png"
+        plot_curves(curves, out / name, f"{config}: NashConv over training")
+        blocks.append(image(name, "NashConv estimated at each generation from the league's "
+                                  "probes and the scripted grid, mean over seeds"))
+    return blocks
+
+
+def write_study_report(result: Mapping[str, Any], out: Path, prov: Mapping[str, Any],
+                       reference: Callable[[str], GameValue | None], expected: str = ""
+                       ) -> Path:
+    """``out/league.md``, its figures and ``out/league-study.json``."""
+    out.mkdir(parents=True, exist_ok=True)
+    rows, curves = pd.DataFrame(result["rows"]), pd.DataFrame(result["curves"])
+    blocks: list[Block] = [heading(1, "League self-play against the game's equilibrium"),
+                           bullets([line[2:] for line in header_lines(prov)])]
+    if expected:
+        blocks.append(paragraph(expected))
+    for config in dict.fromkeys(rows["config"]):
+        mine = curves[curves["config"] == config] if not curves.empty else curves
+        blocks += config_blocks(config, rows[rows["config"] == config], mine,
+                                reference(config), out)
+    atomic_write_json(out / "league-study.json", {**result, "provenance": dict(prov)})
+    return atomic_write_text(out / "league.md", render_markdown(blocks))
