@@ -45,6 +45,15 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "league": ("penaltyzoo.cli.commands.league",
                "league self-play of keepers and kickers (resumes if interrupted); payoff "
                "matrix, Nash, ratings"),
+    "league-eval": ("penaltyzoo.cli.commands.league_eval",
+                    "a league's Nash keeper and kicker against independent best responses: "
+                    "NashConv with intervals"),
+    "league-study": ("penaltyzoo.cli.commands.league_study",
+                     "every meta-strategy on league configs under several seeds, their NashConv; "
+                     "results/league.md"),
+    "game-value": ("penaltyzoo.cli.commands.game_value",
+                   "the value of a league config's game without learning (V_grid), its "
+                   "mixtures and checks; docs/scenarios.md"),
 }
 
 # options that must be at least 1 (trials: at least 0)

@@ -1,7 +1,8 @@
 """rcssserver's noise: which sources are on, and the uniform draws they are made of.
 
 Every draw comes from the env's seeded generator, taken in blocks for speed; the sequence is a
-pure function of the generator's state, so a seeded reset replays a trial exactly.
+pure function of the generator's state, so a seeded reset replays a trial exactly.  A rule that
+is off draws nothing, which keeps the stream of a preset without it what it was.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Noise:
-    """Which of rcssserver's noise sources are on."""
+    """Which of rcssserver's noise sources are on (``kick`` also covers a preset's aim error,
+    :func:`penaltyzoo.sim.kick.aim_error_sd`)."""
 
     ball: bool = True
     kick: bool = True
@@ -73,3 +75,9 @@ class Uniforms:
         length = u_length * max_length
         angle = (2.0 * u_angle - 1.0) * math.pi
         return length * math.cos(angle), length * math.sin(angle)
+
+    def normal(self) -> float:
+        """A standard normal draw from two of the stream's uniforms (Box-Muller), so that it
+        stays in the one seeded sequence."""
+        u1, u2 = self(), self()
+        return math.sqrt(-2.0 * math.log(1.0 - u1)) * math.cos(2.0 * math.pi * u2)

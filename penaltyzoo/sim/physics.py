@@ -180,6 +180,10 @@ class Simulator:
         if self.shot_bearing:
             angle_deg += self.shot_bearing
         polar = self.uniform.polar if self.noise.kick else None
+        sd = kick.aim_error_sd(self.preset, power)
+        if polar is not None and sd > 0.0:
+            # a preset's speed-accuracy rule (off in hfo, which then draws nothing here)
+            angle_deg += sd * self.uniform.normal()
         return kick.kick_accel(self.preset, angle_deg, power, self.ball_vel, polar)
 
     @functools.lru_cache(maxsize=64)  # noqa: B019  (a handful of actions, one simulator)

@@ -83,6 +83,11 @@ class Preset:
     start_angle_max: float = 0.0      # deg off the goal's normal, to either side
     start_speed_min: float = 0.0      # m/cycle: the ball already rolling when it is struck,
     start_speed_max: float = 0.0      # in a uniformly drawn direction (0: at rest)
+    # --- the aim error, a rule of the package's own (penaltyzoo.sim.kick.aim_error_sd): a
+    #     Gaussian turn of the aim with sd aim_error_sd * (power/max_power)**aim_error_exponent
+    #     degrees; 0 (off) in the presets that follow rcssserver
+    aim_error_sd: float = 0.0
+    aim_error_exponent: float = 1.0
 
     @property
     def half_goal(self) -> float:
@@ -151,12 +156,16 @@ class Preset:
         return has_drawn_start(self)
 
     def as_dict(self) -> dict[str, Any]:
-        """Every field; the ``start_*`` ones only for a drawn start (a penalty-spot preset
-        reads as it did before they existed)."""
+        """Every field, except those of an optional rule that is off (a drawn start, the aim
+        error), so that the record of a preset without the rule reads as it did before the rule
+        existed."""
         d = dataclasses.asdict(self)
         if not self.drawn_start:
             for name in START_FIELDS:
                 del d[name]
+        if self.aim_error_sd == 0.0:
+            for name in _AIM_ERROR_FIELDS:
+                d.pop(name)
         return d
 
 
@@ -266,8 +275,11 @@ SPL = Preset(
 )
 
 # The league's contested scenario plays on the thesis's physics under its own name, so that its
-# records say which game they come from (its rules of play are in penaltyzoo/envs/scenarios.py).
-CONTESTED = dataclasses.replace(HFO, name="contested")
+# records say which game they come from (its rules of play are in penaltyzoo/envs/scenarios.py),
+# with one rule of its own: an aim error that grows with power (penaltyzoo.sim.kick), 10 degrees
+# sd at full power and in proportion below, the speed-accuracy trade-off of human and robot kicks
+# that rcssserver's kick lacks.  docs/scenarios.md measures what it does to the game.
+CONTESTED = dataclasses.replace(HFO, name="contested", aim_error_sd=10.0, aim_error_exponent=1.0)
 
 # The general keeper's shots (penaltyzoo/envs/scenarios.py): HFO's physics with the ball drawn
 # over the penalty area, 6 to 20 m from the goal centre and up to 60 degrees off its normal, at
@@ -294,17 +306,21 @@ def _a_preset(name: str, obj: object) -> Preset:
 PRESET_REGISTRY: Registry[Preset] = Registry("preset", "penaltyzoo.presets", PRESETS, _a_preset,
                                              listing="valid presets")
 
+_AIM_ERROR_FIELDS = ("aim_error_sd", "aim_error_exponent")
+
 # name -> the least value of an integer field
 _INT_FIELDS = {"ball_timeout_cycles": 1, "max_trial_cycles": 1, "catch_ban_cycles": 0}
 _CHOICE_FIELDS = {"capture_rule": CAPTURE_RULES}
 _PROBABILITIES = {"catch_probability", "ball_decay", "player_decay", "side_dash_rate",
                   "back_dash_rate", "parry_restitution", "post_restitution"}
 _MAY_BE_ZERO = {"ball_rand", "player_rand", "kick_rand", "goal_depth", "parry_restitution",
-                "post_restitution", "stop_speed", "catch_probability", *START_FIELDS}
+                "post_restitution", "stop_speed", "catch_probability", "aim_error_sd",
+                *START_FIELDS}
 # fields with a range of their own (both ends included) rather than "positive"
 _RANGES = {"kicker_bearing": (0.0, 180.0), "dash_angle_step": (0.0, 180.0),
            "min_dash_power": (-math.inf, 0.0), "min_catch_angle": (-180.0, 180.0),
-           "max_catch_angle": (-180.0, 180.0), "start_angle_max": (0.0, 89.0)}
+           "max_catch_angle": (-180.0, 180.0), "start_angle_max": (0.0, 89.0),
+           "aim_error_sd": (0.0, 90.0)}
 
 
 def make_preset(preset: str | Preset = "hfo", overrides: Mapping[str, Any] | None = None) -> Preset:
