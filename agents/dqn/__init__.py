@@ -48,7 +48,11 @@ Read the package top to bottom, one concept a module:
 * :mod:`~agents.dqn.diagnostics`: progress numbers and dead ReLU units;
 * :mod:`~agents.dqn.checkpoint`: checkpoints written atomically, read back with named checks;
 * :mod:`~agents.dqn.keeper`: :class:`DQNKeeper`, which puts them together: setup, acting
-  (epsilon-greedy, the greedy cache, tie draws), the update schedule, save and load.
+  (epsilon-greedy, the greedy cache, tie draws), the update schedule, save and load;
+* :mod:`~agents.dqn.sarsa` and :mod:`~agents.dqn.sarsa_replay`: the SARSA keeper (registered as
+  ``sarsa``; ``expected = true`` for expected SARSA), the DQN keeper with the on-policy target,
+  its learner and replay named through the keeper's ``learner_class`` and ``replay_class``;
+* :mod:`~agents.dqn.margin`: DQfD's large-margin loss, added to the TD loss of a batch.
 """
 
 from agents.dqn.checkpoint import CHECKPOINT_FORMAT, CHECKPOINT_VERSION

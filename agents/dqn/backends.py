@@ -14,6 +14,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from agents.dqn.config import DQNConfig
+from agents.dqn.margin import LargeMargin
 from agents.dqn.network import FlatMLP
 from agents.dqn.optimizers import NUMPY_OPTIMIZERS, clip_grad_norm
 from agents.dqn.symmetry import Reflection, q_torch
@@ -43,8 +44,10 @@ class NumpyBackend:
         self.config, self.online, self.reflection = config, online, reflection
         self.optimizer = NUMPY_OPTIMIZERS[config.optimizer](online, torch_optimizer)
 
-    def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray) -> float:
-        """One step towards ``targets`` on the batch; returns the loss before it."""
+    def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
+             margin: LargeMargin | None = None) -> float:
+        """One step towards ``targets`` on the batch (with ``margin``'s loss of the batch's
+        actions added); returns the loss before it."""
         cfg, reflection = self.config, self.reflection
         n = len(obs)
         rows = np.arange(n)
@@ -62,11 +65,28 @@ class NumpyBackend:
         else:
             grad_out[rows, actions] = 0.5 * dq
             grad_out[n + rows, reflected] = 0.5 * dq
+        if margin is not None:
+            loss += self._margin(margin, out, grad_out, actions)
         grad = self.online.backward(inputs, grad_out)
         if cfg.grad_clip is not None:
             clip_grad_norm(grad, cfg.grad_clip)
         self.optimizer.step()
         return loss
+
+    def _margin(self, margin: LargeMargin, out: np.ndarray, grad_out: np.ndarray,
+                actions: np.ndarray) -> float:
+        """The margin loss of the batch's Q, its gradient added to ``grad_out`` (d loss / d
+        output of the forward pass, the doubled batch for the equivariant network)."""
+        reflection = self.reflection
+        if reflection is None:
+            value, dq = margin.numpy(out, actions)
+            grad_out += dq
+            return value
+        n, mirrored = len(actions), reflection.actions
+        value, dq = margin.numpy(0.5 * (out[:n] + out[n:, mirrored]), actions)
+        grad_out[:n] += 0.5 * dq
+        grad_out[n:, mirrored] += 0.5 * dq       # a permutation: no index repeats
+        return value
 
 
 class TorchBackend:
@@ -78,11 +98,13 @@ class TorchBackend:
         # Cached: Module.parameters() walks the module tree, 10 us a call.
         self.params = list(network.parameters())
 
-    def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray) -> float:
-        """One step towards ``targets`` on the batch; returns the loss before it."""
+    def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
+             margin: LargeMargin | None = None) -> float:
+        """One step towards ``targets`` on the batch (with ``margin``'s loss of the batch's
+        actions added); returns the loss before it."""
         cfg = self.config
-        q = q_torch(self.params, obs, self.reflection)
-        q = q.gather(1, torch.from_numpy(actions).unsqueeze(1)).squeeze(1)
+        q_all = q_torch(self.params, obs, self.reflection)
+        q = q_all.gather(1, torch.from_numpy(actions).unsqueeze(1)).squeeze(1)
         target = torch.from_numpy(targets)
         if cfg.loss == "sse":
             loss = (q - target).pow(2).sum()
@@ -90,6 +112,8 @@ class TorchBackend:
             loss = F.mse_loss(q, target)
         else:
             loss = F.huber_loss(q, target, delta=cfg.huber_delta)
+        if margin is not None:
+            loss = loss + margin.torch(q_all, torch.from_numpy(actions))
         for p in self.params:  # = optimizer.zero_grad(set_to_none=True), faster
             p.grad = None
         loss.backward()

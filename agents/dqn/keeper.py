@@ -62,6 +62,10 @@ class DQNKeeper(BaseAgent):
 
     name = "dqn"
     role = "keeper"
+    # The seam of another learning rule on the same network and schedule: a subclass names its
+    # own learner (a TD target: Learner.batch_targets) and replay (what a transition holds).
+    learner_class: type[Learner] = Learner
+    replay_class: type[ReplayBuffer] = ReplayBuffer
 
     def __init__(self, config: DQNConfig | None = None, **kwargs: Any) -> None:
         super().__init__()
@@ -105,8 +109,8 @@ class DQNKeeper(BaseAgent):
         # The reflections the equivariant network averages over (None: a plain MLP).
         reflection = (Reflection(mirror_obs, mirror_act, self.obs_dim) if cfg.symmetric
                       else None)
-        learner = Learner.fresh(cfg, self.obs_dim, n_actions, context.seed, reflection)
-        replay = ReplayBuffer(
+        learner = self.learner_class.fresh(cfg, self.obs_dim, n_actions, context.seed, reflection)
+        replay = self.replay_class(
             cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
             mirror_observation=mirror_obs if cfg.mirror else None,
             mirror_action=mirror_act if cfg.mirror else None,
@@ -306,9 +310,9 @@ class DQNKeeper(BaseAgent):
         require_fit(path, ckpt, cfg, self.obs_dim, self.n_actions)
         # Into fresh objects first, so that a bad checkpoint leaves this keeper untouched.
         with restoring(path):
-            learner = Learner.restored(cfg, self.obs_dim, self.n_actions,
+            learner = self.learner_class.restored(cfg, self.obs_dim, self.n_actions,
                                        self.learner.reflection, ckpt)
-            replay = ReplayBuffer(
+            replay = self.replay_class(
                 cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
                 mirror_observation=self.replay.mirror_observation,
                 mirror_action=self.replay.mirror_action,

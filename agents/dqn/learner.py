@@ -18,6 +18,7 @@ from torch import nn
 
 from agents.dqn.backends import make_backend
 from agents.dqn.config import DQNConfig
+from agents.dqn.margin import LargeMargin
 from agents.dqn.network import FlatMLP, build_networks
 from agents.dqn.optimizers import make_torch_optimizer
 from agents.dqn.replay import ReplayBuffer
@@ -96,13 +97,22 @@ class Learner:
             next_value = next_q_target.max(axis=1)
         return (rewards + discounts * (~terminated) * next_value).astype(np.float32)
 
-    def update(self, replay: ReplayBuffer) -> float:
-        """One gradient step on a batch sampled from ``replay``, then the soft target update;
-        returns the batch's loss."""
+    def batch_targets(self, batch: tuple[np.ndarray, ...]) -> np.ndarray:
+        """The TD targets of a sampled batch ``(obs, actions, rewards, next_obs, terminated,
+        discounts, ...)``: Q-learning's (:meth:`td_targets`).  The seam of another target rule:
+        a learner that bootstraps otherwise (:mod:`agents.dqn.sarsa`) overrides this, and its
+        replay may sample more fields after the six."""
+        rewards, next_obs, terminated, discounts = batch[2:6]
+        return self.td_targets(rewards, next_obs, terminated, discounts)
+
+    def update(self, replay: ReplayBuffer, margin: LargeMargin | None = None) -> float:
+        """One gradient step on a batch sampled from ``replay`` (with ``margin``, DQfD's
+        large-margin loss of the batch's actions added: :mod:`agents.dqn.margin`), then the
+        soft target update; returns the batch's loss."""
         cfg = self.config
-        obs, actions, rewards, next_obs, terminated, discounts = replay.sample(cfg.batch_size)
-        targets = self.td_targets(rewards, next_obs, terminated, discounts)
-        loss = self.backend.step(obs, actions, targets)
+        batch = replay.sample(cfg.batch_size)
+        targets = self.batch_targets(batch)
+        loss = self.backend.step(batch[0], batch[1], targets, margin)
         target, online = self.target.theta, self.online.theta
         target += np.float32(cfg.tau) * (online - target)   # torch.lerp(target, online, tau)
         return loss
