@@ -1,5 +1,6 @@
-"""``penaltyzoo reproduce thesis|side-bias``: rerun the thesis's experiments
-(results/thesis-reproduction.md) or the side-bias study (results/side-bias.md)."""
+"""``penaltyzoo reproduce thesis|side-bias|future-work``: rerun the thesis's experiments
+(results/thesis-reproduction.md), the side-bias study (results/side-bias.md) or the thesis's
+future work (results/future-work.md)."""
 
 from __future__ import annotations
 
@@ -7,12 +8,13 @@ import argparse
 from pathlib import Path
 
 from penaltyzoo.cli.common import command_line
+from penaltyzoo.studies.future_work import reproduce_future
 from penaltyzoo.studies.side_bias import run_study
 from penaltyzoo.studies.thesis import reproduce
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("what", choices=["thesis", "side-bias"], help="which study")
+    p.add_argument("what", choices=["thesis", "side-bias", "future-work"], help="which study")
     p.add_argument("--seeds", type=int, default=10, help="seeds per config (default 10)")
     p.add_argument("--seed-start", type=int, default=1)
     p.add_argument("--runs", type=Path, help="run folders, kept so the command resumes "
@@ -22,6 +24,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, help="processes (default: one per core)")
     p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 peer")
     p.add_argument("--no-ablations", action="store_true", help="skip the ablation runs")
+    p.add_argument("--only", nargs="+", metavar="COMPARISON",
+                   help="future-work: only these comparisons (e.g. sarsa dqfd bins)")
     p.add_argument("--no-progress", action="store_true")
 
 
@@ -31,6 +35,10 @@ def run(args: argparse.Namespace) -> int:
     if args.what == "side-bias":
         path = run_study(seeds, runs, args.out, args.configs, workers=args.workers,
                          command=command_line(), progress=not args.no_progress)
+    elif args.what == "future-work":
+        path = reproduce_future(seeds, runs, args.out, args.configs, workers=args.workers,
+                                command=command_line(), progress=not args.no_progress,
+                                only=args.only)
     else:
         path = reproduce(seeds, runs, args.out, args.configs, workers=args.workers,
                          command=command_line(), progress=not args.no_progress,

@@ -1,0 +1,79 @@
+"""The future-work study's comparison of pre-training from demonstrations (issue 14, item 4;
+DQfD, Hester et al. 2018).
+
+The beyond-shaped keeper pre-trained on 0, 100 and 1000 of the oracle's trials
+(``agents/dqn/dqfd.py``), under the same seeds as beyond-shaped itself; the target is at most
+half the beyond keeper's median trials to criterion.  A keeper pre-trained on a one-sided
+demonstrator (the oracle against left shots only) gets the side test of its evaluations.
+"""
+
+from __future__ import annotations
+
+from penaltyzoo.analysis.report_kit import number
+from penaltyzoo.studies.future_parts import Comparison, StudyResults
+from penaltyzoo.studies.future_text import (
+    config_table,
+    median_trials,
+    side_cell,
+    side_of,
+    trials_verdict,
+)
+from penaltyzoo.studies.thesis_results import md_table
+
+BASE = "beyond-shaped"
+DEMOS = {0: "future-dqfd-0", 100: "future-dqfd-100", 1000: "future-dqfd-1000"}
+ONE_SIDED = "future-dqfd-one-sided"
+
+
+def _target(r: StudyResults) -> list[str]:
+    base = median_trials(r.aggs[BASE])
+    lines = []
+    for n in (100, 1000):
+        med = median_trials(r.aggs[DEMOS[n]])
+        met = med <= base / 2
+        verdict = trials_verdict(r.aggs[DEMOS[n]], r.aggs[BASE], f"the keeper pre-trained on {n}",
+                                 "the beyond keeper")
+        lines.append(f"- {n} demonstration trials: {verdict}. "
+                     f"Target (at most half, {number(base / 2, '.1f')}): "
+                     f"{'met' if met else '**not met**'}.")
+    return lines
+
+
+def _side(r: StudyResults) -> list[str]:
+    rows, sides = [], {}
+    for name, what in ((DEMOS[1000], "oracle, both sides (1000 trials)"),
+                       (ONE_SIDED, "oracle, left shots only (1000 trials)")):
+        sides[name] = side_of(r, name)
+        rows.append([what, *side_cell(sides[name])])
+    weak = sides[ONE_SIDED]["pooled"].get("weak_side")
+    inherited = weak == "right"
+    verdict = ("inherits the demonstrator's weak side: its pooled save rate is significantly "
+               "lower on the right, the side it never saw demonstrated" if inherited else
+               f"does not inherit a weak right side after training (pooled weak side: {weak})")
+    return ["The one-sided demonstrator: the oracle's trials against shots to the left only "
+            "(angles 0 to +30 degrees), then the same training against the full [-30, 30] "
+            "kicker. Save rates by side pooled over every seed's evaluation; a seed is one-sided "
+            "when its own Fisher test, Holm-adjusted across seeds, is significant at 0.05.", "",
+            md_table(["demonstrator", "saves left / right", "seeds one-sided",
+                      "pooled weak side"], rows), "",
+            f"The keeper pre-trained on the one-sided demonstrator {verdict}.", ""]
+
+
+def section(r: StudyResults) -> list[str]:
+    rows = [(BASE, "0 (the beyond keeper, its own exploration)")]
+    rows += [(DEMOS[n], f"{n}" + (" (DQfD's exploration, no pre-training)" if n == 0 else ""))
+             for n in DEMOS]
+    rows.append((ONE_SIDED, "1000, left shots only"))
+    md = ["Pre-training as DQfD's: gradient steps on the demonstrated transitions alone, the "
+          "TD loss plus the large-margin loss that ranks the oracle's action first "
+          "(`agents/dqn/margin.py`), then the demonstrations kept in the replay and training as "
+          "before. The pre-trained keepers explore little (no random warm-up, epsilon 0.05 to "
+          "0.02, as DQfD's 0.01); `future-dqfd-0` is that schedule with no demonstrations, the "
+          "control that shows what the schedule alone does.", "",
+          config_table(r, rows, ["config", "demonstration trials"]), ""]
+    md += _target(r) + [""] + _side(r)
+    return md
+
+
+COMPARISONS = [Comparison(name="dqfd", title="Pre-training from demonstrations (DQfD)",
+                          configs=[BASE, *DEMOS.values(), ONE_SIDED], section=section)]

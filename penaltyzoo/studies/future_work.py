@@ -1,0 +1,125 @@
+"""``penaltyzoo reproduce future-work``: the thesis's future work (its section 7, issue 14),
+done and measured, written to ``results/future-work.md``.
+
+Every comparison is a :class:`~penaltyzoo.studies.future_parts.Comparison` in a module
+``penaltyzoo/studies/future_<topic>.py`` that lists it in ``COMPARISONS``; this module gathers
+them (the registration point: a new comparison is a new module, nothing here changes), trains
+the union of their configs under the same seeds through
+:func:`penaltyzoo.train.experiment.run_jobs` (one folder per config and seed under ``--runs``,
+so the command resumes and a second call only rewrites the report), runs each comparison's
+scripted measurement, measures the oracle keeper as the physical limit, and writes every
+comparison's section, each number and conclusion computed from the runs.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import pkgutil
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import penaltyzoo.studies as studies_package
+from penaltyzoo.core.files import atomic_write_text, json_default
+from penaltyzoo.core.provenance import header_lines, provenance, run_commits
+from penaltyzoo.studies.future_parts import Comparison, MeasureContext, StudyResults
+from penaltyzoo.studies.limits import oracle_limit
+from penaltyzoo.train.config import load_config
+from penaltyzoo.train.experiment import aggregate, run_jobs
+
+__all__ = ["comparisons", "reproduce_future"]
+
+LIMIT_TRIALS = 2000          # trials of the oracle's physical limit
+REPORT = "future-work.md"
+_NOT_COMPARISONS = {"future_parts", "future_work", "future_text"}
+
+
+def comparisons(only: Sequence[str] | None = None) -> list[Comparison]:
+    """The comparisons of every ``penaltyzoo.studies.future_*`` module, in module order
+    (``only``: those named, in that order); ``ValueError`` naming the valid ones for an unknown
+    name."""
+    found: list[Comparison] = []
+    for info in sorted(pkgutil.iter_modules(studies_package.__path__), key=lambda m: m.name):
+        if info.name.startswith("future_") and info.name not in _NOT_COMPARISONS:
+            module = importlib.import_module(f"{studies_package.__name__}.{info.name}")
+            found += list(getattr(module, "COMPARISONS", []))
+    if only is None:
+        return found
+    names = [c.name for c in found]
+    unknown = [n for n in only if n not in names]
+    if unknown:
+        raise ValueError(f"unknown future-work comparison(s) {', '.join(unknown)}; valid: "
+                         f"{', '.join(names)}")
+    by_name = {c.name: c for c in found}
+    return [by_name[n] for n in dict.fromkeys(only)]
+
+
+def _config_paths(chosen: Sequence[Comparison], configs_dir: Path) -> dict[str, Path]:
+    paths: dict[str, Path] = {}
+    for comparison in chosen:
+        for name in comparison.configs:
+            path = configs_dir / f"{name}.toml"
+            if not path.is_file():
+                raise FileNotFoundError(f"comparison {comparison.name!r} needs config {path}, "
+                                        "which does not exist")
+            paths.setdefault(name, path)
+    return paths
+
+
+def _train(paths: dict[str, Path], seeds: list[int], runs: Path, workers: int | None,
+           command: str, progress: bool) -> tuple[dict[str, Any], dict[str, list[Any]]]:
+    jobs = [(str(path), s, str(runs / name / f"seed{s}")) for name, path in paths.items()
+            for s in seeds]
+    summaries = run_jobs(jobs, workers, command=command, progress=progress,
+                         desc="future-work runs")
+    by_config: dict[str, list[dict[str, Any]]] = {}
+    for (path, _, _), summary in zip(jobs, summaries, strict=True):
+        by_config.setdefault(Path(path).stem, []).append(summary)
+    aggs = {name: aggregate(load_config(path), by_config[name]) for name, path in paths.items()}
+    atomic_write_text(runs / "aggregates.json", json.dumps(aggs, indent=2, default=json_default))
+    return aggs, by_config
+
+
+def _opening(r: StudyResults, command: str, oracle: dict[str, Any]) -> list[str]:
+    on = oracle["noise_on"]
+    summaries = [s for rs in r.by_config.values() for s in rs]
+    return ["# The thesis's future work, done and measured", "",
+            *header_lines(provenance(command, list(r.seeds))),
+            f"- runs: `{r.runs}` (one folder per config and seed; rerunning the command resumes "
+            f"them), trained at {run_commits(summaries)}", "",
+            "Section 7 of the thesis names the directions it did not try; each section below is "
+            "one, trained under the same seeds and measured as in "
+            "`results/thesis-reproduction.md`: trials to the promotion criterion (25 saves in a "
+            "row) as mean (median, IQR; runs that passed), greedy accuracy over 1000 evaluation "
+            "trials against the thesis's [-30, 30] kicker as a mean over seeds with a 95% t "
+            "interval. Physics: preset `hfo_code`, noise on.", "",
+            f"**Physical limit.** The oracle keeper saves {100 * on['save_rate']:.1f}% "
+            f"[{100 * on['ci95'][0]:.1f}%, {100 * on['ci95'][1]:.1f}%] of {on['trials']} shots "
+            f"of the thesis's kicker with noise on, "
+            f"{100 * oracle['noise_off']['save_rate']:.1f}% with noise off.", ""]
+
+
+def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
+                     workers: int | None = None, command: str = "", progress: bool = True,
+                     only: Sequence[str] | None = None) -> Path:
+    """Train, measure and write ``<out>/future-work.md`` (the module docstring); ``only``
+    names the comparisons to run (default: all).  Returns the report's path."""
+    seeds, chosen = list(seeds), comparisons(only)
+    paths = _config_paths(chosen, configs_dir)
+    runs.mkdir(parents=True, exist_ok=True)
+    aggs, by_config = _train(paths, seeds, runs, workers, command, progress)
+    r = StudyResults(seeds=seeds, runs=runs, configs_dir=configs_dir, aggs=aggs,
+                     by_config=by_config)
+    context = MeasureContext(seeds=seeds, workers=workers, runs=runs, configs_dir=configs_dir,
+                             progress=progress)
+    for comparison in chosen:
+        if comparison.measure is not None:
+            r.measures[comparison.name] = comparison.measure(context)
+    env = {k: v for k, v in load_config(configs_dir / "beyond-shaped.toml").env.items()
+           if k != "keeper_reward"}
+    md = _opening(r, command, oracle_limit(env, LIMIT_TRIALS, seeds[0]))
+    for comparison in chosen:
+        md += [f"## {comparison.title}", "", *comparison.section(r)]
+    out.mkdir(parents=True, exist_ok=True)
+    return atomic_write_text(out / REPORT, "\n".join(md) + "\n")
