@@ -24,9 +24,9 @@ def agg(median: float, acc: float, lo: float, hi: float, runs: int = 3, failures
 
 def test_the_comparisons_are_gathered_from_their_modules():
     names = [c.name for c in comparisons()]
-    assert {"sarsa", "dqfd", "bins"} <= set(names)
-    assert [c.name for c in comparisons(["sarsa", "bins"])] == ["sarsa", "bins"]
-    with pytest.raises(ValueError, match="valid: .*sarsa"):
+    assert {"sarsa-shaped", "sarsa-sparse", "dqfd", "bins-thesis", "bins-beyond"} <= set(names)
+    assert [c.name for c in comparisons(["sarsa-sparse", "dqfd"])] == ["sarsa-sparse", "dqfd"]
+    with pytest.raises(ValueError, match="valid: .*sarsa-shaped"):
         comparisons(["nope"])
 
 
@@ -49,16 +49,16 @@ def test_verdicts_are_computed_from_the_numbers():
 
 
 def test_sarsa_and_bins_sections_from_aggregates(tmp_path):
-    chosen = {c.name: c for c in comparisons(["sarsa", "bins"])}
+    chosen = {c.name: c for c in comparisons(["sarsa-shaped", "bins-beyond"])}
     names = {n for c in chosen.values() for n in c.configs}
     aggs = {n: agg(50, 0.9, 0.85, 0.95) for n in names}
     aggs["future-sarsa-shaped"] = agg(25, 0.99, 0.98, 1.0)
     aggs["future-bins-beyond-fine"] = agg(60, 0.95, 0.94, 0.96)
     r = StudyResults(seeds=[1, 2, 3], runs=tmp_path, configs_dir=CONFIGS, aggs=aggs,
                      by_config={})
-    sarsa = "\n".join(chosen["sarsa"].section(r))
-    assert "shaped reward: SARSA needs a median 25 trials" in sarsa
+    sarsa = "\n".join(chosen["sarsa-shaped"].section(r))
+    assert "- SARSA needs a median 25 trials" in sarsa
     assert "0.50 times, fewer" in sarsa
-    bins = "\n".join(chosen["bins"].section(r))
-    assert "the beyond learner: accuracy 95.0% for finer bins" in bins
+    bins = "\n".join(chosen["bins-beyond"].section(r))
+    assert "- accuracy 95.0% for finer bins" in bins
     assert "The most accurate observation is finer bins near the keeper (95.0%)" in bins

@@ -9,6 +9,7 @@ is shown beside them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from penaltyzoo.studies.future_parts import Comparison, StudyResults
@@ -18,10 +19,9 @@ REWARDS = {"shaped": "beyond-shaped", "sparse": "beyond-sparse-direct"}
 RULES = (("qlearning", "Q-learning"), ("sarsa", "SARSA"), ("expected-sarsa", "expected SARSA"))
 
 
-def configs() -> list[str]:
-    """Every config of the comparison: the three rules under each reward, the beyond keepers."""
-    return [f"future-{rule}-{reward}" for reward in REWARDS for rule, _ in RULES] + list(
-        REWARDS.values())
+def configs(reward: str) -> list[str]:
+    """The comparison's configs under ``reward``: the three rules, then the beyond keeper."""
+    return [f"future-{rule}-{reward}" for rule, _ in RULES] + [REWARDS[reward]]
 
 
 def _conclusions(r: StudyResults, reward: str) -> list[str]:
@@ -29,29 +29,32 @@ def _conclusions(r: StudyResults, reward: str) -> list[str]:
     out = []
     for rule, label in RULES[1:]:
         a: dict[str, Any] = r.aggs[f"future-{rule}-{reward}"]
-        out.append(f"- {reward} reward: {trials_verdict(a, q, label, 'Q-learning')}; "
+        out.append(f"- {trials_verdict(a, q, label, 'Q-learning')}; "
                    f"{accuracy_verdict(a, q, label, 'Q-learning')}.")
     return out
 
 
-def section(r: StudyResults) -> list[str]:
-    rows = []
-    for reward, beyond in REWARDS.items():
-        rows += [(f"future-{rule}-{reward}", label, reward) for rule, label in RULES]
-        rows.append((beyond, "Double Q-learning (the beyond keeper)", reward))
-    md = ["SARSA bootstraps from the action the keeper takes next (expected SARSA from its "
-          "epsilon-greedy expectation), so it values the policy that explores; Q-learning's max "
-          "values the greedy one (`tests/test_sarsa.py` shows the two fixed points apart on a "
-          "two-state cliff). Here the target rule is the only change to the beyond keeper "
-          "(Double DQN off for all three rules: it is a Q-learning target); same seeds.", "",
-          config_table(r, rows, ["config", "target rule", "reward"]), ""]
-    for reward in REWARDS:
+def section_of(reward: str) -> Callable[[StudyResults], list[str]]:
+    """The section of the comparison under ``reward``."""
+    def section(r: StudyResults) -> list[str]:
+        rows = [(f"future-{rule}-{reward}", label) for rule, label in RULES]
+        rows.append((REWARDS[reward], "Double Q-learning (the beyond keeper)"))
+        md = ["SARSA bootstraps from the action the keeper takes next (expected SARSA from its "
+              "epsilon-greedy expectation), so it values the policy that explores; Q-learning's "
+              "max values the greedy one (`tests/test_sarsa.py` shows the two fixed points apart "
+              "on a two-state cliff). Here the target rule is the only change to the beyond "
+              f"keeper ({reward} reward; Double DQN off for all three rules: it is a Q-learning "
+              "target); same seeds.", "",
+              config_table(r, rows, ["config", "target rule"]), ""]
         md += _conclusions(r, reward)
-    md += ["", "Exploration ends at epsilon 0.02 after 60 trials in these configs, so the "
-           "on-policy and the greedy values nearly coincide once the keeper has learnt: the "
-           "rules can differ only in how fast they get there.", ""]
-    return md
+        md += ["", "Exploration ends at epsilon 0.02 after 60 trials in these configs, so the "
+               "on-policy and the greedy values nearly coincide once the keeper has learnt: the "
+               "rules can differ mainly in how fast they get there.", ""]
+        return md
+    return section
 
 
-COMPARISONS = [Comparison(name="sarsa", title="SARSA and expected SARSA against Q-learning",
-                          configs=configs(), section=section)]
+COMPARISONS = [Comparison(name=f"sarsa-{reward}",
+                          title=f"SARSA and expected SARSA against Q-learning, {reward} reward",
+                          configs=configs(reward), section=section_of(reward))
+               for reward in REWARDS]

@@ -25,7 +25,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-sb3", action="store_true", help="skip the Stable-Baselines3 peer")
     p.add_argument("--no-ablations", action="store_true", help="skip the ablation runs")
     p.add_argument("--only", nargs="+", metavar="COMPARISON",
-                   help="future-work: only these comparisons (e.g. sarsa dqfd bins)")
+                   help="future-work: only these comparisons, in this order "
+                   "(e.g. dqfd sarsa-shaped)")
     p.add_argument("--no-progress", action="store_true")
 
 
