@@ -17,8 +17,10 @@ from agents.demonstrations import (
 from agents.dqn.dqfd import DQfDKeeper
 from agents.dqn.margin import LargeMargin
 from agents.dqn.replay import ReplayBuffer
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import raw_env
-from penaltyzoo.play.agent import AgentContext, agent_context
+from penaltyzoo.play.agent import AgentContext, agent_context, build_agent
+from penaltyzoo.play.match import Match
 
 ENV = dict(preset="hfo_code", keeper_observation="kinematic", keeper_actions="thesis6",
            keeper_reward="shaped", noise=True, max_cycles=200)
@@ -148,3 +150,34 @@ def test_pretraining_makes_a_keeper_that_saves(demos):
 def test_bad_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
         DQfDKeeper(**kwargs)
+
+
+def test_margin_in_training_resumes_bit_identically(tmp_path):
+    """The demonstrations' replay is rebuilt on load and sampled with the keeper's restored
+    generator, so a resumed keeper makes the same updates as one that never stopped."""
+    env = raw_env(**ENV)
+    args = dict(hidden=(16,), lr=0.001, loss="mse", batch_size=16, n_step=3, mirror=True,
+                reward_scale=0.01, warmup_steps=0, train_every=4, demo_trials=3,
+                pretrain_steps=20, margin_in_training=True)
+
+    def keeper():
+        k = build_agent("dqfd", "keeper", env, 1, **args)
+        k.train(True)
+        return k
+
+    def play(k, trials):
+        kicker = build_agent("spread", "kicker", env, 2)
+        match = Match(env, k, kicker)
+        for t in trials:
+            match.play(trial_seed(5, t))
+
+    straight, stopped = keeper(), keeper()
+    play(straight, range(2))
+    play(straight, range(2, 4))    # a kicker of the same seed per stretch, as the resumed one
+    play(stopped, range(2))
+    assert stopped.demo_replay is not None and stopped.updates > 0
+    stopped.save(tmp_path / "k.pt")
+    resumed = keeper()
+    resumed.load(tmp_path / "k.pt")
+    play(resumed, range(2, 4))
+    np.testing.assert_array_equal(resumed.learner.online.theta, straight.learner.online.theta)

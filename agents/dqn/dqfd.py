@@ -8,7 +8,10 @@ copies and target network unchanged) plus the large-margin loss that ranks the d
 action above every other by ``margin`` (:mod:`agents.dqn.margin`).  Then, with
 ``keep_demonstrations``, the demonstrated transitions go into the keeper's replay (DQfD keeps
 them for good; here they stay until the ring overwrites them) and training goes on exactly as
-the DQN's.  DQfD's prioritised replay and L2 penalty are left out: the replay here is uniform.
+the DQN's; with ``margin_in_training`` (DQfD's full loss) every update is followed by one more
+on a batch of demonstrations with the margin loss, so the supervised loss keeps holding the
+greedy policy to the demonstrator's while the keeper learns from its own trials.  DQfD's
+prioritised replay and L2 penalty are left out: the replay here is uniform.
 
 The demonstrations are recorded at the start of training (the first action a training keeper
 takes), from the keeper's own environment so that the observations are the learner's:
@@ -72,16 +75,19 @@ class DQfDKeeper(DQNKeeper):
 
     def __init__(self, config: DQNConfig | None = None, *, demo_trials: int = 1000,
                  pretrain_steps: int = 3000, margin: float = 0.8, margin_weight: float = 1.0,
-                 keep_demonstrations: bool = True, demonstrator: Mapping[str, Any] | None = None,
+                 keep_demonstrations: bool = True, margin_in_training: bool = False,
+                 demonstrator: Mapping[str, Any] | None = None,
                  demonstrations: str | None = None, **kwargs: Any) -> None:
         super().__init__(config, **kwargs)
         self.demo_trials = _count(demo_trials, "demo_trials")
         self.pretrain_steps = _count(pretrain_steps, "pretrain_steps")
         self.margin = LargeMargin(margin, margin_weight)
-        if not isinstance(keep_demonstrations, bool):
-            raise ValueError(f"DQfD option keep_demonstrations must be true or false, got "
-                             f"{keep_demonstrations!r}")
-        self.keep_demonstrations = keep_demonstrations
+        for option, value in (("keep_demonstrations", keep_demonstrations),
+                              ("margin_in_training", margin_in_training)):
+            if not isinstance(value, bool):
+                raise ValueError(f"DQfD option {option} must be true or false, got {value!r}")
+        self.keep_demonstrations, self.margin_in_training = keep_demonstrations, margin_in_training
+        self.demo_replay: ReplayBuffer | None = None
         if demonstrations is not None and demonstrator is not None:
             raise ValueError("DQfD: give demonstrations (a file) or demonstrator (whom to "
                              "record), not both")
@@ -106,6 +112,15 @@ class DQfDKeeper(DQNKeeper):
     def load(self, path: str | Path) -> None:
         super().load(path)
         self.pretrained = True     # a checkpoint is past pre-training
+        if self.margin_in_training and self.demo_trials:
+            # the same demonstrations again (recorded from the seed, or the file); sampled
+            # with the keeper's own generator, restored with the checkpoint
+            self.demo_replay = self._demo_replay(self.demonstrations())
+
+    def _update(self) -> None:
+        super()._update()
+        if self.margin_in_training and self.demo_replay is not None:
+            self.last_loss = self.learner.update(self.demo_replay, self.margin)
 
     # ------------------------------------------------------------------ pre-training
 
@@ -140,18 +155,26 @@ class DQfDKeeper(DQNKeeper):
         self.demonstrated = demos.steps
         if not demos.steps:
             return
-        cfg, own = self.config, self.replay
-        copies = 1 if own.mirror_action is None else 2
-        demo_replay = ReplayBuffer(
-            copies * demos.steps, self.obs_dim, cfg.n_step, cfg.gamma,
-            np.random.default_rng(derive_seed(self.context.seed, "pretrain")),
-            mirror_observation=own.mirror_observation, mirror_action=own.mirror_action)
-        self._fill(demo_replay, demos)
+        demo_replay = self._demo_replay(demos, derive_seed(self.context.seed, "pretrain"))
         for _ in range(self.pretrain_steps):
             self.pretrain_loss = self.learner.update(demo_replay, self.margin)
         if self.keep_demonstrations:
-            self._fill(own, demos)
+            self._fill(self.replay, demos)
+        if self.margin_in_training:
+            self.demo_replay = self._demo_replay(demos)
         self._forget_greedy_actions()
+
+    def _demo_replay(self, demos: Demonstrations, seed: int | None = None) -> ReplayBuffer:
+        """A replay of the demonstrations alone, sampled with a generator of ``seed`` (None:
+        the keeper's own, which its checkpoints restore)."""
+        cfg, own = self.config, self.replay
+        copies = 1 if own.mirror_action is None else 2
+        replay = ReplayBuffer(
+            max(1, copies * demos.steps), self.obs_dim, cfg.n_step, cfg.gamma,
+            self.rng if seed is None else np.random.default_rng(seed),
+            mirror_observation=own.mirror_observation, mirror_action=own.mirror_action)
+        self._fill(replay, demos)
+        return replay
 
     def stats(self) -> dict[str, Any]:
         return {**super().stats(), "demonstrated_steps": self.demonstrated}

@@ -28,10 +28,10 @@ ONE_SIDED = "future-dqfd-one-sided"
 def _target(r: StudyResults) -> list[str]:
     base = median_trials(r.aggs[BASE])
     lines = []
-    for n in (100, 1000):
-        med = median_trials(r.aggs[DEMOS[n]])
+    for config, n in ((DEMOS[100], "100"), (DEMOS[1000], "1000")):
+        med = median_trials(r.aggs[config])
         met = med <= base / 2
-        verdict = trials_verdict(r.aggs[DEMOS[n]], r.aggs[BASE], f"the keeper pre-trained on {n}",
+        verdict = trials_verdict(r.aggs[config], r.aggs[BASE], "the pre-trained keeper",
                                  "the beyond keeper")
         lines.append(f"- {n} demonstration trials: {verdict}. "
                      f"Target (at most half, {number(base / 2, '.1f')}): "

@@ -30,7 +30,7 @@ from penaltyzoo.train.experiment import aggregate, run_jobs
 
 __all__ = ["comparisons", "reproduce_future"]
 
-LIMIT_TRIALS = 2000          # trials of the oracle's physical limit
+LIMIT_TRIALS = 1000          # trials of the oracle's physical limit, noise on and off
 REPORT = "future-work.md"
 _NOT_COMPARISONS = {"future_parts", "future_work", "future_text"}
 
