@@ -99,7 +99,6 @@ class raw_env(AECEnv):
         check_number("centre_half_width", self.centre_half_width, 0)
         self.run_up_cycles, self.max_cycles = int(run_up_cycles), int(max_cycles)
         self.render_mode = render_mode
-
         self.sim = Simulator(p, noise)
         self.keeper_obs = make_keeper_observation(
             keeper_observation, p, **dict(observation_options or {}))
@@ -126,8 +125,7 @@ class raw_env(AECEnv):
         if self.kicker_may_wait:    # only when set, so the configs of older runs still match
             self.config["kicker_may_wait"] = True
         self._set_spaces(kicker_space)
-        self._renderer = None
-        self.np_random, _ = seeding.np_random(None)
+        self._renderer, (self.np_random, _) = None, seeding.np_random(None)
         self.agents: list[str] = []
         self.last_record: dict[str, Any] | None = None   # the latest ended trial's record
 
