@@ -73,6 +73,8 @@ def reopen(folder: RunFolder, cfg: Config, max_trials: int | None) -> str:
     state.update(stage="train", phase_index=index, trial=trained, eval_trials=0,
                  kicker_ckpt=None)
     state.pop("failed_phase", None)
+    if "settings" in state:            # the resumed run trains under the new cap
+        state["settings"]["max_trials"] = max_trials
     state.pop("kicker_stage", None)
     folder.write_state(state)          # the commit point: from here the run is interrupted
     folder.summary_path.unlink(missing_ok=True)

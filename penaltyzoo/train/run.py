@@ -104,16 +104,16 @@ class TrainingRun:
         saved = state.get("settings")
         if saved is None:                       # a state from before settings were kept
             return
-        if self.max_trials is None:
+        if self.max_trials is None or state["stage"] == "done":
+            # a finished run reads back as it ended (the CLI says so; --resume reopens it)
             self.max_trials = saved.get("max_trials")
         elif saved.get("max_trials") != self.max_trials:
             was = saved.get("max_trials")
             flag = "without --max-trials" if was is None else f"with --max-trials {was}"
-            status = "finished" if state["stage"] == "done" else "was started"
             raise RunExists(
-                f"{self.dir} holds a run that {status} {flag}; --max-trials {self.max_trials} "
-                f"would change it: {'read it back' if status == 'finished' else 'resume it'} "
-                f"with `{self._resume_command(was)}`, or choose another --out to train with "
+                f"{self.dir} holds a run that was started {flag}; --max-trials "
+                f"{self.max_trials} would change it: resume it with "
+                f"`{self._resume_command(was)}`, or choose another --out to train with "
                 f"--max-trials {self.max_trials}")
         self.folder.resume_flags = self._flags(self.max_trials)
 
