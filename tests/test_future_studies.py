@@ -18,6 +18,8 @@ def test_the_continuous_comparison_measures_the_oracles_and_states_its_verdict(t
     m = future_continuous.measure(ctx, trials=4)
     assert set(m["oracles"]) == {o[0] for o in future_continuous.ORACLES}
     assert all(r["100.0"]["trials"] == 4 for r in m["oracles"].values())
+    empty = "\n".join(future_continuous.section(_results(tmp_path, "continuous", m)))
+    assert "No trained" in empty and "nan points" not in empty
     # made-up trained seeds: the verdict is computed from them
     fake = {"1": {str(p): {"save_rate": 0.3} for p in (40.0, 60.0, 100.0)}}
     m["learners"] = {"future-continuous-dqn6": fake,
@@ -33,6 +35,8 @@ def test_the_general_comparison_compares_with_the_oracle_on_the_same_shots(tmp_p
     ctx = MeasureContext(seeds=[1], workers=1, runs=tmp_path, configs_dir=tmp_path)
     m = future_general.measure(ctx, trials=4)
     assert m["oracle_penalties"]["trials"] == 4 and m["specialist"] == {}
+    empty = "\n".join(future_general.section(_results(tmp_path, "general", m)))
+    assert "no trained run to measure" in empty and "nan" not in empty
     m["general"]["future-general"] = {"1": {"keeper": {"save_rate": 0.5},
                                             "oracle": {"save_rate": 0.6},
                                             "penalties": {"save_rate": 0.9}}}

@@ -76,7 +76,7 @@ def verdict(m: dict[str, Any]) -> dict[str, Any]:
     bestc = max(CONTINUOUS, key=lambda c: at100[c] if at100[c] == at100[c] else -1.0)
     gap = 100.0 * (at100[bestc] - at100[best6])
     return {"best_six_dash": best6, "best_continuous": bestc, "gap_points": gap,
-            "met": gap >= TARGET_POINTS}
+            "met": None if gap != gap else gap >= TARGET_POINTS}
 
 
 def section(r: StudyResults) -> list[str]:
@@ -99,6 +99,8 @@ def section(r: StudyResults) -> list[str]:
                  for p in m["powers"]]
         lines.append(f"| `{config}` | " + " | ".join(cells) + " |")
     v = verdict(m)
+    if v["met"] is None:
+        return [*lines, "", "No trained six-dash and continuous keepers to compare yet."]
     lines += ["", f"At power 100 the best continuous keeper (`{v['best_continuous']}`) saves "
               f"{v['gap_points']:+.1f} points against the best six-dash keeper "
               f"(`{v['best_six_dash']}`): the target of +{TARGET_POINTS:g} is "

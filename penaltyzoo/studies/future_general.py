@@ -73,7 +73,7 @@ def verdict(rows: dict[str, Any]) -> dict[str, Any]:
     gaps = [100.0 * (r["oracle"]["save_rate"] - r["keeper"]["save_rate"])
             for r in rows.values()]
     gap = median(gaps)
-    return {"gap_points": gap, "met": gap <= TARGET_POINTS}
+    return {"gap_points": gap, "met": gap <= TARGET_POINTS if gaps else None}
 
 
 def _rate(rows: dict[str, Any], key: str) -> str:
@@ -102,6 +102,9 @@ def section(r: StudyResults) -> list[str]:
     lines.append("")
     for config, rows in m["general"].items():
         v = verdict(rows)
+        if v["met"] is None:
+            lines.append(f"- `{config}`: no trained run to measure.")
+            continue
         lines.append(f"- `{config}`: the oracle saves {v['gap_points']:+.1f} points more over "
                      f"its shots; the target (within {TARGET_POINTS:g}) is "
                      f"{'met' if v['met'] else 'not met'}.")
