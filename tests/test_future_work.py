@@ -24,7 +24,8 @@ def agg(median: float, acc: float, lo: float, hi: float, runs: int = 3, failures
 
 def test_the_comparisons_are_gathered_from_their_modules():
     names = [c.name for c in comparisons()]
-    assert {"sarsa-shaped", "sarsa-sparse", "dqfd", "bins-thesis", "bins-beyond"} <= set(names)
+    assert {"sarsa-shaped", "sarsa-sparse", "dqfd", "bins-thesis", "bins-beyond", "continuous",
+            "general"} <= set(names)
     assert [c.name for c in comparisons(["sarsa-sparse", "dqfd"])] == ["sarsa-sparse", "dqfd"]
     with pytest.raises(ValueError, match="valid: .*sarsa-shaped"):
         comparisons(["nope"])

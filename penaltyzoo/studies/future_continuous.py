@@ -110,3 +110,4 @@ def section(r: StudyResults) -> list[str]:
 
 COMPARISON = Comparison(name="continuous", title="Continuous dash parameters", configs=CONFIGS,
                         section=section, measure=measure)
+COMPARISONS = [COMPARISON]        # what studies/future_work.py gathers

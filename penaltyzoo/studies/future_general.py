@@ -113,3 +113,4 @@ def section(r: StudyResults) -> list[str]:
 
 COMPARISON = Comparison(name="general", title="A general keeper", configs=CONFIGS,
                         section=section, measure=measure)
+COMPARISONS = [COMPARISON]        # what studies/future_work.py gathers
