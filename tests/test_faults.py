@@ -233,6 +233,7 @@ def test_max_trials_is_kept_on_resume_and_in_the_hint(work, tmp_path):
     r = cli("train", work["train"], "--out", out, "--no-progress")     # the flag forgotten
     assert r.returncode == 0, r.stderr
     assert json.loads((out / "summary.json").read_text())["train_trials"] == 20
+    # finished: another cap reads it back as it ended, and says so (--resume would reopen it)
     r = cli("train", work["train"], "--out", out, "--max-trials", "12", "--no-progress")
-    assert r.returncode == 2
-    assert f"--out {out} --max-trials 10`" in r.stderr
+    assert r.returncode == 0 and "holds a finished run" in r.stdout, r.stderr
+    assert json.loads((out / "summary.json").read_text())["train_trials"] == 20
