@@ -33,14 +33,16 @@ def _span(args: tuple, out: Path) -> float:
 
 def _kill_and_resume(args: tuple, out: Path, kills: int, span: float,
                      rng: np.random.Generator) -> int:
-    """``kills`` times: start the run, kill -9 it at a random moment of its folder's life;
-    then run it to its end.  Returns how many kills found it still running."""
+    """``kills`` times: start the run, kill -9 it at a random moment; then run it to its end.
+    Returns how many kills found it still running.  Each restart resumes, so the delays are
+    drawn over the run's span shared out among the kills (mean ``span / kills``): the kills
+    then fall across the whole life of the folder rather than all after its end."""
     landed = 0
     for _ in range(kills):
         proc = start(*args, "--out", out, "--no-progress")
         while _holder(out / ".lock") != proc.pid and proc.poll() is None:
             time.sleep(0.01)
-        time.sleep(rng.uniform(0, span))
+        time.sleep(rng.uniform(0, 2 * span / kills))
         landed += proc.poll() is None
         proc.kill()
         proc.communicate()

@@ -39,10 +39,16 @@ def _advice(env: Any) -> str:
 def check_kicker_action(kicker: Agent, env: Any) -> None:
     """Play ``kicker``'s first shot on a fresh trial of ``env``; a ``ValueError`` naming the
     env's kicker action set and how to adapt if the env refuses it.  The kicker's generator
-    moves on by a draw: check a copy that is not used afterwards (a config check builds one)."""
+    moves on by a draw: check a copy that is not used afterwards (a config check builds one).
+    A kicker whose ``act`` raises is not judged here."""
     raw = env.unwrapped
     raw.reset(seed=0)
-    action = kicker.act(raw.observe(KICKER), raw.infos[KICKER])
+    try:
+        action = kicker.act(raw.observe(KICKER), raw.infos[KICKER])
+    except Exception:  # noqa: BLE001 - a plug-in's own fault, not an action-set mismatch
+        # left to the run, which names the plug-in, its league member and the trial
+        raw.reset(seed=0)
+        return
     try:
         raw.step(action)
     except ValueError as err:
