@@ -1,6 +1,6 @@
 """The README's plug-in kicker (a Box action) in a league of the contested scenario (a discrete
-set of shots): refused when the config is loaded, with the action set named and the way to
-adapt; accepted once the league plays in a Box env."""
+set of shots): refused before its first trial counts, with its league member, the action set
+and the way to adapt named; accepted once the league plays in a Box env."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import pytest
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.config import parse_league_config
 from penaltyzoo.league.coordinator import League
+from penaltyzoo.league.tasks import TaskError
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import build_agent
 
@@ -39,12 +40,15 @@ def league(spec: str, **env) -> dict:
             "kickers": [{"name": "open", "spec": spec, "learner": True}]}
 
 
-def test_a_box_kicker_in_the_contested_scenario_fails_at_config_load(open_corner):
-    with pytest.raises(ValueError) as err:
-        parse_league_config(league(open_corner))
+def test_a_box_kicker_in_the_contested_scenario_fails_before_its_first_trial(open_corner,
+                                                                             tmp_path):
+    cfg = parse_league_config(league(open_corner))
+    with pytest.raises(TaskError) as err:
+        League(cfg, tmp_path / "run", progress=False).run()
     message = str(err.value)
-    for part in ("kickers member 'open'", "kicker_actions = 'aim'", "Discrete(14)",
-                 "7 aims x powers [40.0, 70.0]", "adapt the kicker", "kicker_actions = 'box'"):
+    for part in ("league member 'open'", "checking the first shot", "kicker_actions = 'aim'",
+                 "Discrete(14)", "7 aims x powers [40.0, 70.0]", "adapt the kicker",
+                 "kicker_actions = 'box'"):
         assert part in message, part
 
 

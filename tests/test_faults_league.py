@@ -72,9 +72,10 @@ def test_a_plugin_that_raises_is_named_with_its_member_and_trial_and_not_retried
     r = _league_cli(tmp_path, _league(tmp_path, "plug:Boom", backend=backend))
     assert r.returncode == 2, r.stderr
     # the first task to fail: a learner's (8 trials a match) or, on two workers, perhaps an
-    # evaluation's (6)
+    # evaluation's (6); the worker checks a kicker's first shot before trial 0
     assert re.search(r"league task g0000/\S+: .*: kicker 'odd' \(spec 'plug:Boom', league "
-                     r"member 'odd'\) raised ArithmeticError: boom \(match \d+, trial 0 of \d+\)",
+                     r"member 'odd'\) raised ArithmeticError: boom \((match \d+, trial 0 of "
+                     r"\d+|checking the first shot of kicker 'odd' .*, before trial 0)\)",
                      r.stderr), r.stderr
     assert "lost its worker" not in r.stderr
 

@@ -29,9 +29,7 @@ A result is handed back once per task, so nothing is lost and nothing is counted
 from __future__ import annotations
 
 import os
-import signal
 import sys
-import threading
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol, TypeVar
 
@@ -43,6 +41,7 @@ from penaltyzoo.core.pool import (
     exit_status,
     single_threaded,
 )
+from penaltyzoo.core.time_limit import time_limit
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -90,19 +89,8 @@ class SerialBackend:
         return [self._one(fn, task) for task in tasks]
 
     def _one(self, fn: Callable[[T], R], task: T) -> R:
-        if not self.timeout or threading.current_thread() is not threading.main_thread():
+        with time_limit(self.timeout, lambda: timed_out(task, self.timeout)):
             return fn(task)
-
-        def alarm(signum: int, frame: Any) -> None:
-            raise timed_out(task, self.timeout)
-
-        old = signal.signal(signal.SIGALRM, alarm)
-        signal.setitimer(signal.ITIMER_REAL, self.timeout)
-        try:
-            return fn(task)
-        finally:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, old)
 
     def close(self) -> None:
         return None

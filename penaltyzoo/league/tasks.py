@@ -26,6 +26,7 @@ import numpy as np
 
 from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.play.match import Match
 
@@ -173,6 +174,16 @@ class _Where:
                          f"({self.doing})")
 
 
+def _check_first_shot(payload: AgentPayload, env: raw_env, where: _Where) -> None:
+    """A kicker's first shot against the env's action set, before any trial counts, on a copy
+    (the kicker that plays keeps its draws).  Here in the worker, not at config load: a
+    plug-in's code runs only where its hang, exit or exception is contained and named."""
+    where.doing = f"checking the first shot of {payload.describe('kicker')}, before trial 0"
+    copy = build(payload, "kicker", env, frozen=True, seed=0)
+    where.player(copy, payload, "kicker")
+    check_kicker_action(copy, env)
+
+
 def run_task(task: Task) -> TaskResult:
     """Play the task's matches in order; the worker's entry point."""
     where = _Where(task)
@@ -188,6 +199,9 @@ def _play_task(task: Task, where: _Where) -> TaskResult:
     where.doing = f"building {task.agent.describe(task.role)}"
     agent = build(task.agent, task.role, env, frozen=not task.learn)
     where.player(agent, task.agent, task.role)
+    kickers = [task.agent] if task.role == "kicker" else [m.opponent for m in task.matches]
+    for payload in {p.label: p for p in kickers}.values():
+        _check_first_shot(payload, env, where)
     results = []
     for plan in task.matches:
         where.doing = f"building {plan.opponent.describe(other)} for match {plan.index}"

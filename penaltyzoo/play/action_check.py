@@ -1,9 +1,9 @@
 """Does a kicker speak the env's action set?  Checked once, before a long run starts.
 
-A kicker written for one action set fails in the other only when it first shoots, which in a
-league is after the set-up of every member and worker.  :func:`check_kicker_action` plays the
-kicker's first shot on a fresh trial and turns the env's complaint into one that says which
-action set the env uses and how to adapt the kicker.
+A kicker written for one action set fails in the other only when it first shoots.
+:func:`check_kicker_action` plays the kicker's first shot on a fresh trial and turns the env's
+complaint into one that says which action set the env uses and how to adapt the kicker; a
+league's workers run it before a task's first trial (where a plug-in's faults are contained).
 """
 
 from __future__ import annotations
@@ -39,16 +39,10 @@ def _advice(env: Any) -> str:
 def check_kicker_action(kicker: Agent, env: Any) -> None:
     """Play ``kicker``'s first shot on a fresh trial of ``env``; a ``ValueError`` naming the
     env's kicker action set and how to adapt if the env refuses it.  The kicker's generator
-    moves on by a draw: check a copy that is not used afterwards (a config check builds one).
-    A kicker whose ``act`` raises is not judged here."""
+    moves on by a draw: check a copy that is not used afterwards (a config check builds one)."""
     raw = env.unwrapped
     raw.reset(seed=0)
-    try:
-        action = kicker.act(raw.observe(KICKER), raw.infos[KICKER])
-    except Exception:  # noqa: BLE001 - a plug-in's own fault, not an action-set mismatch
-        # left to the run, which names the plug-in, its league member and the trial
-        raw.reset(seed=0)
-        return
+    action = kicker.act(raw.observe(KICKER), raw.infos[KICKER])
     try:
         raw.step(action)
     except ValueError as err:
