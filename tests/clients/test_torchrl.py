@@ -22,8 +22,7 @@ MODES = {
 }
 
 
-@pytest.mark.parametrize("mode", [pytest.param(m, marks=() if m == "homogeneous"
-                                               else pytest.mark.slow) for m in MODES])
+@pytest.mark.parametrize("mode", list(MODES))      # about 3 s each: fast enough for CI
 def test_rollout_and_collector_keep_the_contract(mode):
     env = PettingZooWrapper(env=penaltyzoo.parallel_env(**MODES[mode]), seed=0)
     assert set(env.group_map) == {"kicker", "keeper"}
