@@ -3,7 +3,14 @@
 A checkpoint is a dict of tensors and python primitives only (torch's ``weights_only`` loader
 reads it without running any code): the format tag and version, the config, the networks' and
 the optimiser's state dicts, the replay, the random generator's state and the counters.  It
-restores everything, so a resumed run continues bit-identically.  Every way a file can be unfit
+restores everything, so a resumed run continues bit-identically.
+
+Version 1 holds the replay inline (what :meth:`~agents.dqn.keeper.DQNKeeper.save` writes: one
+self-contained file).  Version 2 says what it holds in ``content``: ``segmented``, the replay
+as a manifest of segment files beside it (:mod:`agents.dqn.replay_segments`: a training run's
+checkpoints, which then cost only the rows new since the last one), or ``weights``, the
+networks, generator and counters without optimiser or replay (a frozen snapshot, for play).
+Both versions are read.  Every way a file can be unfit
 has its own check, and its error says which: a file that is not a DQN checkpoint (or is
 damaged) is *corrupt*; a sound checkpoint of a differently shaped keeper *does not fit*.
 """
@@ -24,9 +31,13 @@ from penaltyzoo.core.files import atomic_write_bytes
 from penaltyzoo.play.agent import corrupt_checkpoint
 
 CHECKPOINT_FORMAT = "penaltyzoo-dqn"
-CHECKPOINT_VERSION = 1
-KEYS = ("format", "version", "config", "obs_dim", "n_actions", "q_network", "target_network",
-        "optimizer", "replay", "rng", "steps", "trials", "updates", "last_loss")
+CHECKPOINT_VERSION = 1            # an inline replay
+CONTENT_VERSION = 2               # ``content`` says what the checkpoint holds
+VERSIONS = (CHECKPOINT_VERSION, CONTENT_VERSION)
+CONTENTS = ("segmented", "weights")
+WEIGHTS = ("format", "version", "config", "obs_dim", "n_actions", "q_network", "target_network",
+           "rng", "steps", "trials", "updates", "last_loss")
+KEYS = (*WEIGHTS, "optimizer", "replay")
 WHAT = "penaltyzoo DQN checkpoint"
 
 # What a keeper must share with a checkpoint to load it: the networks' and optimiser's shapes
@@ -58,15 +69,23 @@ def _wrong_format(ckpt: dict[str, Any]) -> str | None:
         f"format tag {tag!r}, expected {CHECKPOINT_FORMAT!r}")
 
 
-def _missing_keys(ckpt: dict[str, Any]) -> str | None:
-    missing = [k for k in KEYS if k not in ckpt]
-    return f"missing {', '.join(missing)}" if missing else None
-
-
 def _wrong_version(ckpt: dict[str, Any]) -> str | None:
-    version = ckpt["version"]
-    return None if version == CHECKPOINT_VERSION else (
-        f"version {version!r}, this code reads {CHECKPOINT_VERSION}")
+    version = ckpt.get("version")
+    if version not in VERSIONS:
+        return f"version {version!r}, this code reads {' and '.join(map(str, VERSIONS))}"
+    if version == CONTENT_VERSION and ckpt.get("content") not in CONTENTS:
+        return f"content {ckpt.get('content')!r}, expected one of {', '.join(CONTENTS)}"
+    return None
+
+
+def content(ckpt: dict[str, Any]) -> str:
+    """What a read checkpoint holds: ``inline`` (version 1), ``segmented`` or ``weights``."""
+    return "inline" if ckpt["version"] == CHECKPOINT_VERSION else ckpt["content"]
+
+
+def _missing_keys(ckpt: dict[str, Any]) -> str | None:
+    missing = [k for k in (WEIGHTS if content(ckpt) == "weights" else KEYS) if k not in ckpt]
+    return f"missing {', '.join(missing)}" if missing else None
 
 
 def _config_not_a_dict(ckpt: dict[str, Any]) -> str | None:
@@ -75,7 +94,7 @@ def _config_not_a_dict(ckpt: dict[str, Any]) -> str | None:
 
 # In this order: each check may rely on the ones before it.
 CHECKS: tuple[Callable[[Any], str | None], ...] = (
-    _not_a_dict, _wrong_format, _missing_keys, _wrong_version, _config_not_a_dict)
+    _not_a_dict, _wrong_format, _wrong_version, _missing_keys, _config_not_a_dict)
 
 
 def read_checkpoint(path: str | Path) -> dict[str, Any]:

@@ -24,8 +24,11 @@ from torch import nn
 from agents.dqn.checkpoint import (
     CHECKPOINT_FORMAT,
     CHECKPOINT_VERSION,
+    CONTENT_VERSION,
+    WHAT,
     checked_counters,
     checked_rng_state,
+    content,
     read_checkpoint,
     require_fit,
     restoring,
@@ -36,8 +39,9 @@ from agents.dqn.diagnostics import network_health, progress
 from agents.dqn.learner import Learner
 from agents.dqn.network import FlatMLP
 from agents.dqn.replay import ReplayBuffer
+from agents.dqn.replay_segments import SegmentError, SegmentLog, replay_state
 from agents.dqn.symmetry import Reflection, context_mirrors
-from penaltyzoo.play.agent import AgentContext, BaseAgent
+from penaltyzoo.play.agent import AgentContext, BaseAgent, corrupt_checkpoint
 
 GREEDY_CACHE_SIZE = 4096   # observations remembered between two weight updates
 
@@ -55,6 +59,17 @@ def greedy_choice(q: np.ndarray, draw_ties: bool) -> int | tuple[int, ...]:
         return int(np.argmax(q))
     best = np.flatnonzero(q == q.max())
     return int(best[0]) if len(best) == 1 else tuple(int(b) for b in best)
+
+
+def _segment_rows(path: Path, replay: ReplayBuffer, manifest: Any) -> dict[str, Any]:
+    """The inline replay state a checkpoint's manifest stands for: a segment that is missing
+    or damaged is named (:class:`SegmentError`); any other fault is the checkpoint's."""
+    try:
+        return replay_state(path.parent, replay, manifest)
+    except SegmentError:
+        raise
+    except Exception as err:
+        raise corrupt_checkpoint(path, WHAT, f"replay: {type(err).__name__}: {err}") from err
 
 
 class DQNKeeper(BaseAgent):
@@ -81,6 +96,7 @@ class DQNKeeper(BaseAgent):
         self.last_loss: float | None = None
         self.learner: Learner | None = None
         self.replay: ReplayBuffer | None = None
+        self._segments = SegmentLog()      # what save_incremental wrote so far
         self._greedy_cache: dict[bytes, int | tuple[int, ...]] = {}
 
     # ------------------------------------------------------------------ setup
@@ -274,53 +290,95 @@ class DQNKeeper(BaseAgent):
 
     # ------------------------------------------------------------------ checkpoints
 
-    def save(self, path: str | Path) -> None:
-        """Write everything needed to resume bit-identically, atomically and durably."""
-        self._require_setup()
+    def _checkpoint_dict(self, content: str | None) -> dict[str, Any]:
+        """The checkpoint's parts but the replay and optimiser (``content``: None for a
+        version-1 checkpoint, else version 2's ``content``)."""
         learner = self.learner
-        write_checkpoint(path, {
-            "format": CHECKPOINT_FORMAT,
-            "version": CHECKPOINT_VERSION,
+        ckpt: dict[str, Any] = {"format": CHECKPOINT_FORMAT}
+        if content is None:
+            ckpt["version"] = CHECKPOINT_VERSION
+        else:
+            ckpt.update(version=CONTENT_VERSION, content=content)
+        ckpt.update({
             "config": self.config.to_dict(),
             "obs_dim": self.obs_dim,
             "n_actions": self.n_actions,
             "q_network": learner.q_network.state_dict(),
             "target_network": learner.target_network.state_dict(),
-            "optimizer": learner.optimizer.state_dict(),
-            "replay": self.replay.state_dict(),
             "rng": self.rng.bit_generator.state,
             "steps": self.steps,
             "trials": self.trials,
             "updates": self.updates,
             "last_loss": self.last_loss,
         })
+        return ckpt
+
+    def save(self, path: str | Path) -> None:
+        """Write everything needed to resume bit-identically, atomically and durably, in one
+        self-contained file (the replay inline)."""
+        self._require_setup()
+        write_checkpoint(path, {**self._checkpoint_dict(None),
+                                "optimizer": self.learner.optimizer.state_dict(),
+                                "replay": self.replay.state_dict()})
+
+    def save_incremental(self, path: str | Path) -> dict[str, str]:
+        """:meth:`save`, with the replay as segment files beside ``path`` of which only the
+        one holding the transitions added since the last call is written
+        (:mod:`agents.dqn.replay_segments`): a checkpoint costs what is new.  Returns the
+        segments the checkpoint needs (file name -> SHA-256); a caller that keeps a folder of
+        checkpoints deletes the others once this one is committed."""
+        self._require_setup()
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        replay = self._segments.write(self.replay, path)
+        write_checkpoint(path, {**self._checkpoint_dict("segmented"),
+                                "optimizer": self.learner.optimizer.state_dict(),
+                                "replay": replay})
+        return self._segments.files()
+
+    def save_weights(self, path: str | Path) -> None:
+        """The networks, generator and counters only: a frozen snapshot, enough to play (and
+        small); training on from it starts with an empty replay and a fresh optimiser."""
+        self._require_setup()
+        write_checkpoint(path, self._checkpoint_dict("weights"))
 
     def load(self, path: str | Path) -> None:
-        """Restore a :meth:`save` checkpoint into this set-up keeper.
+        """Restore a :meth:`save`, :meth:`save_incremental` or :meth:`save_weights`
+        checkpoint into this set-up keeper.
 
         ``FileNotFoundError`` if there is no file; ``ValueError`` if it is corrupt or not a DQN
-        checkpoint, or if its network (obs_dim, n_actions, hidden, symmetric), optimiser or
+        checkpoint, if a replay segment it names is missing or damaged (the message names the
+        segment's file), or if its network (obs_dim, n_actions, hidden, symmetric), optimiser or
         replay (buffer_size, n_step, gamma) differ from this keeper's.  Other options (lr,
         epsilon...) are this keeper's own, so a run may resume with new ones.  Nothing changes
         on error.
         """
         self._require_setup()
-        cfg = self.config
+        cfg, path = self.config, Path(path)
         ckpt = read_checkpoint(path)
         require_fit(path, ckpt, cfg, self.obs_dim, self.n_actions)
+        kind = content(ckpt)
+        replay = self.replay_class(
+            cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
+            mirror_observation=self.replay.mirror_observation,
+            mirror_action=self.replay.mirror_action,
+        )
+        manifest = ckpt["replay"] if kind == "segmented" else None
+        rows = ckpt.get("replay") if manifest is None else _segment_rows(path, replay, manifest)
         # Into fresh objects first, so that a bad checkpoint leaves this keeper untouched.
         with restoring(path):
             learner = self.learner_class.restored(cfg, self.obs_dim, self.n_actions,
-                                       self.learner.reflection, ckpt)
-            replay = self.replay_class(
-                cfg.buffer_size, self.obs_dim, cfg.n_step, cfg.gamma, self.rng,
-                mirror_observation=self.replay.mirror_observation,
-                mirror_action=self.replay.mirror_action,
-            )
-            replay.load_state_dict(ckpt["replay"])
+                                                  self.learner.reflection, ckpt)
+            if rows is not None:         # a weights-only checkpoint starts with an empty one
+                replay.load_state_dict(rows)
+            if manifest is not None:
+                replay.total = int(manifest["total"])
             rng_state = checked_rng_state(ckpt["rng"])
             counters, last_loss = checked_counters(ckpt)
         self._attach(learner, replay)
+        self._segments = SegmentLog()
+        if manifest is not None:
+            self._segments.restore(path.parent, replay, manifest)
         self.rng.bit_generator.state = rng_state  # in place: the replay shares this generator
         self.steps, self.trials, self.updates = counters
         self.last_loss = last_loss

@@ -52,13 +52,14 @@ class Learner:
     def restored(cls, config: DQNConfig, obs_dim: int, n_actions: int,
                  reflection: Reflection | None, state: dict[str, Any]) -> Learner:
         """Networks and optimiser from a checkpoint's state dicts (``q_network``,
-        ``target_network``, ``optimizer``), with this config's learning rate."""
+        ``target_network``, ``optimizer`` if it has one), with this config's learning rate."""
         q_network, target_network = build_networks(obs_dim, config.hidden, n_actions,
                                                    config.init, 0)
         q_network.load_state_dict(state["q_network"])
         target_network.load_state_dict(state["target_network"])
         optimizer = make_torch_optimizer(config.optimizer, q_network, config.lr)
-        optimizer.load_state_dict(state["optimizer"])
+        if "optimizer" in state:      # a weights-only checkpoint has none: a fresh one
+            optimizer.load_state_dict(state["optimizer"])
         for group in optimizer.param_groups:
             group["lr"] = config.lr  # the keeper's own lr: a run may resume with a new one
         return cls(config, q_network, target_network, optimizer, reflection)

@@ -25,6 +25,10 @@ _FIELDS = ("obs", "actions", "rewards", "next_obs", "terminated", "discounts")
 class ReplayBuffer:
     """A ring buffer of n-step transitions, sampled uniformly with ``rng``.
 
+    ``total`` counts the transitions ever written: the one of index ``g`` sits in slot
+    ``g % capacity`` (checkpoints written incrementally, :mod:`agents.dqn.replay_segments`,
+    name rows by it).
+
     With ``mirror_observation`` and ``mirror_action`` given, every transition is stored twice:
     as seen and reflected (the pitch is left-right symmetric, so the reflected transition has
     the same reward and is as real as the original).
@@ -63,12 +67,21 @@ class ReplayBuffer:
         self.discounts = np.zeros(capacity, np.float32)
         self.pos = 0        # where the next transition goes
         self.size = 0       # how many slots are filled
+        self.total = 0      # transitions ever written (pos == total % capacity)
         # The current episode's last n-1 steps, whose n-step returns are not known yet.
         self._pending: list[tuple[np.ndarray, int, float]] = []
         self._last_next_obs: np.ndarray | None = None
 
+    # The per-slot arrays of state_dict(): what an incremental checkpoint writes row by row.
+    ROW_FIELDS: tuple[str, ...] = _FIELDS
+
     def __len__(self) -> int:
         return self.size
+
+    def mutable_from(self) -> int:
+        """The index (in ``total``'s count) of the first row that may still change: every
+        written row is final here; a replay that fills rows in later says otherwise."""
+        return self.total
 
     # ------------------------------------------------------------------ adding
 
@@ -141,6 +154,7 @@ class ReplayBuffer:
         self.terminated[i] = terminated
         self.discounts[i] = disc
         self.pos = (i + 1) % self.capacity
+        self.total += 1
         if self.size < self.capacity:
             self.size += 1
 
@@ -226,6 +240,8 @@ class ReplayBuffer:
         for name, arr in arrays.items():
             getattr(self, name)[:n] = arr
         self.size, self.pos = n, pos
+        # a count consistent with the ring (a checkpoint does not keep the true one)
+        self.total = pos if n < self.capacity else self.capacity + pos
         self._pending = [
             (pending_obs[i].copy(), int(acts[i]), float(rews[i])) for i in range(len(acts))
         ]

@@ -29,6 +29,8 @@ _NONE = np.empty(0, np.int64)
 class SarsaReplay(ReplayBuffer):
     """A :class:`ReplayBuffer` whose samples end with the next actions taken (a seventh field)."""
 
+    ROW_FIELDS = (*ReplayBuffer.ROW_FIELDS, "next_actions")
+
     def __init__(self, capacity: int, obs_dim: int, n_step: int, gamma: float,
                  rng: np.random.Generator, *,
                  mirror_observation: Callable[[np.ndarray], np.ndarray] | None = None,
@@ -64,6 +66,10 @@ class SarsaReplay(ReplayBuffer):
         before = self.pos
         super().flush()
         self.next_actions[self._since(before)] = NOT_TAKEN
+
+    def mutable_from(self) -> int:
+        """The rows the last add wrote wait for their next action: they may still change."""
+        return self.total - len(self._awaiting)
 
     def _since(self, before: int) -> np.ndarray:
         count = (self.pos - before) % self.capacity
