@@ -28,6 +28,7 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.play.match import Match, full_record
 from penaltyzoo.play.records import RecordWriter, truncate_records
+from penaltyzoo.train.agent_checkpoint import save_agent
 from penaltyzoo.train.config import Config, Phase, config_to_dict, load_config
 from penaltyzoo.train.curriculum import PhaseProgress, Promoter
 from penaltyzoo.train.hooks import phase_hook
@@ -132,7 +133,7 @@ class TrainingRun:
             return self.folder.read_summary()
         self.state = state
         if state["keeper_ckpt"]:
-            self.keeper.load(self.folder.verified_checkpoint(state, state["keeper_ckpt"]))
+            self._load_keeper(state)
         self.keeper.train(False)
         return self._write_summary()
 
@@ -166,7 +167,13 @@ class TrainingRun:
         state["interruptions"] = state.get("interruptions", 0) + 1
         truncate_records(self.dir, state["trial"])
         if state["keeper_ckpt"]:
-            self.keeper.load(self.folder.verified_checkpoint(state, state["keeper_ckpt"]))
+            self._load_keeper(state)
+
+    def _load_keeper(self, state: dict[str, Any]) -> None:
+        """The keeper from its last checkpoint, that and its side files checked first."""
+        for name in state.get("keeper_files", []):
+            self.folder.verified_checkpoint(state, name)
+        self.keeper.load(self.folder.verified_checkpoint(state, state["keeper_ckpt"]))
 
     def _kicker_for(self, stage: str, index: int) -> Agent:
         """The kicker of phase ``index`` (its hook's arguments on top) or of the evaluation,
@@ -330,8 +337,9 @@ class TrainingRun:
         state = self.state
         trial = state["trial"]
         keeper_name = checkpoint_name("keeper", trial)
-        self.keeper.save(self.folder.checkpoint(keeper_name))
+        side_files = save_agent(self.keeper, self.folder.checkpoint(keeper_name))
         state["keeper_ckpt"] = keeper_name
+        state["keeper_files"] = sorted(side_files)
         if kicker is not None:
             kicker_name = checkpoint_name("kicker", trial)
             kicker.save(self.folder.checkpoint(kicker_name))
@@ -340,11 +348,13 @@ class TrainingRun:
         sums = state.get("checksums", {})
         state["checksums"] = {n: sums[n] for n in (state.get("kicker_ckpt"),) if n in sums}
         self.folder.record_checksum(state, keeper_name)
+        state["checksums"].update(side_files)
         if kicker is not None:
             self.folder.record_checksum(state, state["kicker_ckpt"])
         state["wall_seconds"] = state.get("wall_seconds", 0.0) + self._lap()
         self.folder.write_state(state)
-        self.folder.prune_checkpoints({state["keeper_ckpt"], state.get("kicker_ckpt")})
+        self.folder.prune_checkpoints({state["keeper_ckpt"], state.get("kicker_ckpt"),
+                                       *state["keeper_files"]})
 
     def _lap(self) -> float:
         now = time.perf_counter()

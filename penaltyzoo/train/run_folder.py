@@ -5,7 +5,7 @@
     RUN_DIR/.lock             the folder's lock (penaltyzoo.core.lock): one process at a time
     RUN_DIR/config.toml       the resolved config (the seed included)
     RUN_DIR/state.json        progress: the commit point of every checkpoint
-    RUN_DIR/checkpoints/      *.ckpt, only those the state refers to
+    RUN_DIR/checkpoints/      *.ckpt and their side files *.seg, only those the state names
     RUN_DIR/records/          the trial records (penaltyzoo.play.records)
     RUN_DIR/summary.json      written when the run ends
 
@@ -222,11 +222,11 @@ class RunFolder:
         return path
 
     def prune_checkpoints(self, keep: Iterable[str | None]) -> list[str]:
-        """Delete the checkpoints not in ``keep`` (the ones the committed state names);
-        returns the names deleted."""
+        """Delete the checkpoints and side files (``*.ckpt``, ``*.seg``) not in ``keep`` (the
+        ones the committed state names); returns the names deleted."""
         keep = set(keep)
         gone = []
-        for path in self.checkpoints.glob("*.ckpt"):
+        for path in [*self.checkpoints.glob("*.ckpt"), *self.checkpoints.glob("*.seg")]:
             if path.name not in keep:
                 path.unlink(missing_ok=True)
                 gone.append(path.name)

@@ -2,8 +2,10 @@
 
 ``stage`` goes ``created`` (the folder exists, no trial played yet) -> ``train`` -> ``eval`` ->
 ``done``.  ``keeper_ckpt`` and ``kicker_ckpt`` name the checkpoints (files in checkpoints/)
-that the state commits, ``checksums`` their SHA-256; ``settings`` the command-line settings
-the run was started with (``max_trials``), which a resume keeps.
+that the state commits, ``keeper_files`` the side files of the keeper's checkpoint (its replay
+segments: :mod:`penaltyzoo.train.agent_checkpoint`), ``checksums`` the SHA-256 of all of them;
+``settings`` the command-line settings the run was started with (``max_trials``), which a
+resume keeps.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class TrainingState(StateModel):
     probes: dict[str, dict[str, Any]] = Field(default_factory=dict)
     failed_phase: str | None = None
     checksums: dict[CheckpointName, Sha256] = Field(default_factory=dict)
+    keeper_files: list[CheckpointName] = Field(default_factory=list)
     settings: Settings = Settings()
 
 
@@ -56,5 +59,5 @@ def new_state(max_trials: int | None = None) -> dict[str, Any]:
     """The state of a run that has not played a trial yet."""
     return {"version": STATE_VERSION, "stage": "created", "trial": 0, "phase_index": 0,
             "phases": [], "eval_trials": 0, "wall_seconds": 0.0, "keeper_ckpt": None,
-            "kicker_ckpt": None, "interruptions": 0, "checksums": {},
+            "kicker_ckpt": None, "interruptions": 0, "checksums": {}, "keeper_files": [],
             "settings": {"max_trials": max_trials}}
