@@ -31,16 +31,27 @@ def _span(args: tuple, out: Path) -> float:
     return time.monotonic() - t0
 
 
-def _kill_and_resume(args: tuple, out: Path, kills: int, span: float,
+def _committed(run_dir: Path) -> int:
+    """The trials the folder's state has committed (0 before it has one)."""
+    try:
+        return int(json.loads((run_dir / "state.json").read_text())["trial"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0
+
+
+def _kill_and_resume(args: tuple, out: Path, kills: int, span: float, total: int,
                      rng: np.random.Generator) -> int:
-    """``kills`` times: start the run, kill -9 it at a random moment of its folder's life;
-    then run it to its end.  Returns how many kills found it still running."""
+    """``kills`` times: start the run, kill -9 it at a random moment of what is left of its
+    folder's life (``span`` scaled by the share of its ``total`` trials not yet committed: a
+    resumed run has less ahead of it, the faster its checkpoints the less); then run it to its
+    end.  Returns how many kills found it still running."""
     landed = 0
     for _ in range(kills):
+        left = max(0.05, 1 - _committed(out) / total)
         proc = start(*args, "--out", out, "--no-progress")
         while _holder(out / ".lock") != proc.pid and proc.poll() is None:
             time.sleep(0.01)
-        time.sleep(rng.uniform(0, span))
+        time.sleep(rng.uniform(0, span * left))
         landed += proc.poll() is None
         proc.kill()
         proc.communicate()
@@ -54,7 +65,8 @@ def _crash_test(tmp_path: Path, kind: str, text: str, kills: int, seed: int) -> 
     args = (kind, config)
     span = _span(args, tmp_path / "ref")
     out = tmp_path / "crashed"
-    landed = _kill_and_resume(args, out, kills, span, np.random.default_rng(seed))
+    total = _committed(tmp_path / "ref")
+    landed = _kill_and_resume(args, out, kills, span, total, np.random.default_rng(seed))
     assert landed >= kills // 2          # most kills met a running process
     assert_same_run(out, tmp_path / "ref")
 

@@ -119,9 +119,11 @@ def test_frozen_entries_never_learn(tmp_path):
     out = tmp_path / "run"
     league = League(cfg, out, progress=False, backend=SerialBackend(), stop_after=2)
     league.run()
-    first = hashlib.sha256((out / "checkpoints" / "dqn@v1.ckpt").read_bytes()).hexdigest()
+    entries = json.loads((out / "state.json").read_text())["entries"]
+    file = out / "checkpoints" / next(e["checkpoint"] for e in entries if e["name"] == "dqn@v1")
+    first = hashlib.sha256(file.read_bytes()).hexdigest()
     League(cfg, out, progress=False, backend=SerialBackend()).run()
-    again = hashlib.sha256((out / "checkpoints" / "dqn@v1.ckpt").read_bytes()).hexdigest()
+    again = hashlib.sha256(file.read_bytes()).hexdigest()
     assert first == again                     # played against for a generation more, unchanged
     df = read_records(out)
     frozen_rows = df[(df["keeper"] == "dqn@v1") | (df["kicker"] == "bandit@v1")]

@@ -111,3 +111,29 @@ def test_a_damaged_or_missing_segment_is_named_on_resume(reference, tmp_path, fa
         message = f"names checkpoint {segment}, which does not exist"
     with pytest.raises(RunExists, match=message):
         TrainingRun(parse_config(RUN), out, progress=False, tensorboard=False).run()
+
+
+def test_a_run_checkpointed_in_the_previous_format_resumes_to_the_uninterrupted_one(
+        reference, tmp_path):
+    """A folder whose keeper checkpoint holds its replay inline (version 1, before segments)
+    and whose state names no side files resumes, and checkpoints incrementally from there."""
+    from penaltyzoo.core.files import sha256_file
+    from penaltyzoo.envs.aec import raw_env
+    from penaltyzoo.play.agent import build_agent
+
+    cfg, out = parse_config(RUN), tmp_path / "old"
+    TrainingRun(cfg, out, progress=False, tensorboard=False, stop_after=33).run()
+    state = _state(out)
+    ckpt = out / "checkpoints" / state["keeper_ckpt"]
+    keeper = build_agent("dqn", "keeper", raw_env(**cfg.env), 0, **cfg.keeper.args)
+    keeper.load(ckpt)
+    keeper.save(ckpt)                           # the previous format: the replay inside
+    assert torch.load(ckpt, weights_only=True)["version"] == 1
+    for name in state.pop("keeper_files"):
+        (out / "checkpoints" / name).unlink()
+        del state["checksums"][name]
+    state["checksums"][ckpt.name] = sha256_file(ckpt)
+    (out / "state.json").write_text(json.dumps(state))
+    TrainingRun(cfg, out, progress=False, tensorboard=False).run()
+    assert _state(out)["keeper_files"]
+    assert_same_run(out, reference)

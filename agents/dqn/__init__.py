@@ -44,6 +44,7 @@ Read the package top to bottom, one concept a module:
 * :mod:`~agents.dqn.optimizers`: torch's optimisers and the same arithmetic in numpy;
 * :mod:`~agents.dqn.backends`: one gradient step, by hand in numpy or with torch's autograd;
 * :mod:`~agents.dqn.replay`: the replay buffer and its n-step returns;
+* :mod:`~agents.dqn.replay_segments`: the replay checkpointed incrementally, as segment files;
 * :mod:`~agents.dqn.learner`: the networks, the TD targets, one update and the soft target update;
 * :mod:`~agents.dqn.diagnostics`: progress numbers and dead ReLU units;
 * :mod:`~agents.dqn.checkpoint`: checkpoints written atomically, read back with named checks;

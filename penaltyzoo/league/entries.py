@@ -45,10 +45,12 @@ class Learner:
         return f"{self.name}@v{self.version}"
 
 
-def snapshot_entry(learner: Learner, member: Any, generation: int) -> Entry:
-    """A frozen copy of ``learner`` as it is now (``member``: its config member)."""
+def snapshot_entry(learner: Learner, member: Any, generation: int,
+                   checkpoint: str | None = None) -> Entry:
+    """A frozen copy of ``learner`` as it is now (``member``: its config member), playing from
+    ``checkpoint`` (default: the learner's own; a league gives its weights alone)."""
     return Entry(learner.label, learner.population, member.spec, dict(member.args),
-                 learner.checkpoint, learner.name, learner.version, generation,
+                 checkpoint or learner.checkpoint, learner.name, learner.version, generation,
                  member.in_pool)
 
 

@@ -68,6 +68,7 @@ class Results:
                  sum(len(mr.rows) for mr in result.matches)]
         learner.version += 1
         learner.checkpoint = self.store.write(f"{learner.label}.ckpt", result.checkpoint)
+        self.store.note_weights(learner.checkpoint, result.frozen)
         self.state.data["learner_stats"][learner.name] = result.stats
         return share
 
@@ -86,11 +87,14 @@ def take_snapshots(state: LeagueState, cfg: LeagueConfig, generation: int,
         due = s.every > 0 and generation % s.every == 0
         if not (final or beat or due):
             continue
-        entry = snapshot_entry(learner, m, generation)
+        # the snapshot plays from the learner's weights alone, not its replay
+        entry = snapshot_entry(learner, m, generation,
+                               store.snapshot(learner.checkpoint, learner.label))
         state.entries.append(entry)
         state.ratings.add(entry.name, learner.population, frozen=True, like=learner.name)
         if m.reset_on_snapshot and not final:
             learner.version += 1
             learner.checkpoint = store.write(f"{learner.label}.ckpt",
                                              store.read(learner.initial))
+    store.end_generation()
     state.data["pending"] = pending_pairs(state.entries, state.data["payoff"])

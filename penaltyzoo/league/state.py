@@ -26,7 +26,7 @@ from penaltyzoo.league.entries import (
 )
 from penaltyzoo.league.matchmaking import WinRates
 from penaltyzoo.league.ratings import Ratings
-from penaltyzoo.league.tasks import checkpoint_bytes
+from penaltyzoo.league.tasks import checkpoint_bytes, frozen_bytes
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.run_folder import RunExists, RunFolder
 
@@ -41,12 +41,31 @@ class CheckpointStore:
         self.folder = folder
         self._cache: dict[str, bytes] = {}
         self.sums: dict[str, str] = {}    # SHA-256 of each, as state.json records them
+        # learner checkpoints written in this generation -> their weights alone (a snapshot's)
+        self._weights: dict[str, bytes] = {}
 
     def write(self, name: str, data: bytes) -> str:
         atomic_write_bytes(self.folder.checkpoint(name), data)
         self._cache[name] = data
         self.sums[name] = sha256_bytes(data)
         return name
+
+    def note_weights(self, name: str, weights: bytes | None) -> None:
+        """``weights``: learner checkpoint ``name``'s weights alone, for a snapshot of it."""
+        if weights is not None:
+            self._weights[name] = weights
+
+    def snapshot(self, name: str, label: str) -> str:
+        """The file a frozen snapshot ``label`` of learner checkpoint ``name`` plays from: its
+        weights alone (``<label>-weights.ckpt``) where the learner gave them this generation,
+        else the checkpoint itself."""
+        weights = self._weights.get(name)
+        return name if weights is None else self.write(f"{label}-weights.ckpt", weights)
+
+    def end_generation(self) -> None:
+        """Forget the weights noted: a snapshot is taken in the generation that made them (so
+        a resumed league, which plays that generation again, takes the same ones)."""
+        self._weights.clear()
 
     def read(self, name: str | None) -> bytes | None:
         """A checkpoint's bytes, checked against the SHA-256 the state recorded for it."""
@@ -152,7 +171,9 @@ def _add_learner(cfg: LeagueConfig, m: Member, population: str, seed: int, env: 
     learners.append(Learner(m.name, population, 0, file, file, setup_seed))
     ratings.add(m.name, population, frozen=False)
     if cfg.snapshots_of(m.name).initial:
-        entries.append(snapshot_entry(learners[-1], m, 0))
+        store.note_weights(file, frozen_bytes(agent))
+        entries.append(snapshot_entry(learners[-1], m, 0,
+                                      store.snapshot(file, learners[-1].label)))
         ratings.add(entries[-1].name, population, frozen=True, like=m.name)
 
 

@@ -2,7 +2,8 @@
 
 A :class:`Task` names an agent (spec, arguments, checkpoint bytes) and the matches it plays, in
 order, each against a frozen opponent with its own seed.  A learning task plays its matches
-learning as it goes and returns its agent's new checkpoint; an evaluation task plays with
+learning as it goes and returns its agent's new checkpoint (and its weights alone, for a
+snapshot, if the agent can save them: :func:`frozen_bytes`); an evaluation task plays with
 learning off.  Nothing here reads the league's state or the clock, and every random draw comes
 from the seeds in the task, so running a task again (on another worker, another backend, after a
 worker died) gives the same result.  That is what makes a league deterministic.
@@ -89,6 +90,7 @@ class TaskResult:
     matches: list[MatchResult]
     checkpoint: bytes | None = None
     stats: dict[str, Any] = field(default_factory=dict)
+    frozen: bytes | None = None     # the learner's weights only, for a snapshot (or None)
 
 
 def checkpoint_bytes(agent: Agent) -> bytes:
@@ -96,6 +98,19 @@ def checkpoint_bytes(agent: Agent) -> bytes:
     with tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-") as tmp:
         path = Path(tmp) / "agent.ckpt"
         agent.save(path)
+        return path.read_bytes()
+
+
+def frozen_bytes(agent: Agent) -> bytes | None:
+    """What a frozen snapshot of ``agent`` needs, in memory: an agent that can save its
+    weights alone (``save_weights(path)``: no replay, no optimiser) does; None for the others,
+    whose snapshot is their whole checkpoint."""
+    save = getattr(agent, "save_weights", None)
+    if not callable(save):
+        return None
+    with tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-") as tmp:
+        path = Path(tmp) / "agent.ckpt"
+        save(path)
         return path.read_bytes()
 
 
@@ -214,5 +229,6 @@ def _play_task(task: Task, where: _Where) -> TaskResult:
         stats = {k: v for k, v in agent.stats().items()
                  if v is None or isinstance(v, (int, float, str, bool))}
     checkpoint = checkpoint_bytes(agent) if task.learn else None
+    frozen = frozen_bytes(agent) if task.learn else None
     env.close()
-    return TaskResult(task.task_id, results, checkpoint, stats)
+    return TaskResult(task.task_id, results, checkpoint, stats, frozen)
