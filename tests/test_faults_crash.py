@@ -20,15 +20,26 @@ def _holder(lock: Path) -> int | None:
         return None
 
 
+def _done(run_dir: Path) -> bool:
+    try:
+        return json.loads((run_dir / "state.json").read_text()).get("stage") == "done"
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
 def _span(args: tuple, out: Path) -> float:
-    """The uninterrupted run into ``out``: how long it holds its folder (seconds)."""
+    """The uninterrupted run into ``out``: how long it holds its folder until its state says
+    it is done (seconds; the summary and the exit after it are not what the kills test)."""
     proc = start(*args, "--out", out, "--no-progress")
     while _holder(out / ".lock") != proc.pid and proc.poll() is None:
         time.sleep(0.02)
     t0 = time.monotonic()
+    while not _done(out) and proc.poll() is None:
+        time.sleep(0.02)
+    span = time.monotonic() - t0
     _, stderr = proc.communicate(timeout=900)
     assert proc.returncode == 0, stderr
-    return time.monotonic() - t0
+    return span
 
 
 def _committed(run_dir: Path) -> int:
@@ -42,9 +53,9 @@ def _committed(run_dir: Path) -> int:
 def _kill_and_resume(args: tuple, out: Path, kills: int, span: float, total: int,
                      rng: np.random.Generator) -> int:
     """``kills`` times: start the run, kill -9 it at a random moment of what is left of its
-    folder's life (``span`` scaled by the share of its ``total`` trials not yet committed: a
-    resumed run has less ahead of it, the faster its checkpoints the less); then run it to its
-    end.  Returns how many kills found it still running."""
+    work (``span`` scaled by the share of its ``total`` trials not yet committed: a resumed
+    run has less ahead of it, the faster its checkpoints the less); then run it to its end.
+    Returns how many kills found it still running."""
     landed = 0
     for _ in range(kills):
         left = max(0.05, 1 - _committed(out) / total)
