@@ -20,49 +20,29 @@ def _holder(lock: Path) -> int | None:
         return None
 
 
-def _done(run_dir: Path) -> bool:
-    try:
-        return json.loads((run_dir / "state.json").read_text()).get("stage") == "done"
-    except (OSError, ValueError, AttributeError):
-        return False
-
-
 def _span(args: tuple, out: Path) -> float:
-    """The uninterrupted run into ``out``: how long it holds its folder until its state says
-    it is done (seconds; the summary and the exit after it are not what the kills test)."""
+    """The uninterrupted run into ``out``: how long it holds its folder (seconds)."""
     proc = start(*args, "--out", out, "--no-progress")
     while _holder(out / ".lock") != proc.pid and proc.poll() is None:
         time.sleep(0.02)
     t0 = time.monotonic()
-    while not _done(out) and proc.poll() is None:
-        time.sleep(0.02)
-    span = time.monotonic() - t0
     _, stderr = proc.communicate(timeout=900)
     assert proc.returncode == 0, stderr
-    return span
+    return time.monotonic() - t0
 
 
-def _committed(run_dir: Path) -> int:
-    """The trials the folder's state has committed (0 before it has one)."""
-    try:
-        return int(json.loads((run_dir / "state.json").read_text())["trial"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return 0
-
-
-def _kill_and_resume(args: tuple, out: Path, kills: int, span: float, total: int,
+def _kill_and_resume(args: tuple, out: Path, kills: int, span: float,
                      rng: np.random.Generator) -> int:
-    """``kills`` times: start the run, kill -9 it at a random moment of what is left of its
-    work (``span`` scaled by the share of its ``total`` trials not yet committed: a resumed
-    run has less ahead of it, the faster its checkpoints the less); then run it to its end.
-    Returns how many kills found it still running."""
+    """``kills`` times: start the run, kill -9 it at a random moment; then run it to its end.
+    Returns how many kills found it still running.  Each restart resumes, so the delays are
+    drawn over the run's span shared out among the kills (mean ``span / kills``): the kills
+    then fall across the whole life of the folder rather than all after its end."""
     landed = 0
     for _ in range(kills):
-        left = max(0.05, 1 - _committed(out) / total)
         proc = start(*args, "--out", out, "--no-progress")
         while _holder(out / ".lock") != proc.pid and proc.poll() is None:
             time.sleep(0.01)
-        time.sleep(rng.uniform(0, span * left))
+        time.sleep(rng.uniform(0, 2 * span / kills))
         landed += proc.poll() is None
         proc.kill()
         proc.communicate()
@@ -76,8 +56,7 @@ def _crash_test(tmp_path: Path, kind: str, text: str, kills: int, seed: int) -> 
     args = (kind, config)
     span = _span(args, tmp_path / "ref")
     out = tmp_path / "crashed"
-    total = _committed(tmp_path / "ref")
-    landed = _kill_and_resume(args, out, kills, span, total, np.random.default_rng(seed))
+    landed = _kill_and_resume(args, out, kills, span, np.random.default_rng(seed))
     assert landed >= kills // 2          # most kills met a running process
     assert_same_run(out, tmp_path / "ref")
 
