@@ -14,6 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.envs.inputs import BOX_TOLERANCE
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 
 
@@ -42,6 +43,21 @@ class ScriptedKicker(BaseAgent):
 
     def choose(self) -> tuple[float, float]:
         raise NotImplementedError
+
+    def reach(self) -> float | None:
+        """The widest angle (degrees, either side) ``choose`` can return; None if unbounded."""
+        return None
+
+    def setup(self, context: AgentContext) -> None:
+        super().setup(context)
+        space, reach = context.action_space, self.reach()
+        if isinstance(space, gym.spaces.Box) and reach is not None and (
+                reach > float(space.high[0]) + BOX_TOLERANCE):
+            # refused here rather than clipped at the shot: the kicker would not be the one
+            # its config describes
+            raise ValueError(f"kicker {self.name!r} shoots up to {reach:g} degrees, past the "
+                             f"env's max_shot_angle of {float(space.high[0]):g}; narrow its "
+                             "angles or raise the env's max_shot_angle")
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
         return self.shot(*self.choose())
@@ -84,6 +100,9 @@ class SpreadKicker(ScriptedKicker):
             angle = float(self.rng.uniform(lo, hi))
         return angle + self.offset, self.power
 
+    def reach(self) -> float:
+        return max(abs(a + self.offset) for a in self.angle_range)
+
 
 class CornerKicker(ScriptedKicker):
     """Aims at ``side`` (the keeper's left or right) with ``probability``, else at the other side;
@@ -111,6 +130,9 @@ class CornerKicker(ScriptedKicker):
             sign = -sign
         return sign * float(self.rng.uniform(*self.angle_range)), self.power
 
+    def reach(self) -> float:
+        return self.angle_range[1]
+
 
 class FixedKicker(ScriptedKicker):
     """One shot, every time (for tests and demonstrations)."""
@@ -124,6 +146,9 @@ class FixedKicker(ScriptedKicker):
 
     def choose(self) -> tuple[float, float]:
         return self.angle, self.power
+
+    def reach(self) -> float:
+        return abs(self.angle)
 
 
 class MixtureKicker(BaseAgent):

@@ -138,3 +138,17 @@ def test_a_league_checkpoint_is_checked_against_the_sha256_its_state_recorded(tm
     resumed.sums.update(recorded)
     with pytest.raises(RunExists, match=f"checkpoint {path} is damaged"):
         resumed.read("dqn@v1.ckpt")
+
+
+@pytest.mark.parametrize("spec, args, reach", [
+    ("spread", {"angle_range": [-80, 80]}, "80"),
+    ("spread", {"angle_range": [-30, 30], "offset": 35}, "65"),
+    ("corner", {"angle_range": [15, 61]}, "61"),
+    ("fixed", {"angle": -60.5}, "60.5"),
+])
+def test_a_kicker_that_would_shoot_past_the_max_shot_angle_is_refused_not_clipped(
+        spec, args, reach):
+    with pytest.raises(ValueError, match=rf"shoots up to {reach} degrees, past the env's "
+                                         r"max_shot_angle of 60"):
+        build_agent(spec, "kicker", raw_env(), 0, **args)
+    build_agent(spec, "kicker", raw_env(max_shot_angle=85), 0, **args)   # a wider env takes it
