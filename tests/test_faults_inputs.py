@@ -11,10 +11,13 @@ import sys
 
 import numpy as np
 import pytest
+from faults_kit import LEAGUE_TOML, write
 
 from penaltyzoo.core.lock import FolderLock, FolderLocked
 from penaltyzoo.core.toml import dump_toml, read_toml
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.league.config import load_league_config
+from penaltyzoo.league.coordinator import League
 from penaltyzoo.league.state import CheckpointStore
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import load_config, parse_config
@@ -152,3 +155,23 @@ def test_a_kicker_that_would_shoot_past_the_max_shot_angle_is_refused_not_clippe
                                          r"max_shot_angle of 60"):
         build_agent(spec, "kicker", raw_env(), 0, **args)
     build_agent(spec, "kicker", raw_env(max_shot_angle=85), 0, **args)   # a wider env takes it
+
+
+def test_a_league_state_is_checked_by_its_schema_before_it_is_trusted(tmp_path):
+    cfg = load_league_config(write(tmp_path / "league.toml", LEAGUE_TOML))
+    out = tmp_path / "league"
+    League(cfg, out, progress=False).run()
+    state_path = out / "state.json"
+    good = json.loads(state_path.read_text())
+    for change, field in ((lambda s: s["learners"][0].update(checkpoint="../../x.ckpt"),
+                           "learners.0.checkpoint"),
+                          (lambda s: s.update(generation="2"), "generation"),
+                          (lambda s: s["entries"][0].update(population="goalie"),
+                           "entries.0.population")):
+        bad = json.loads(json.dumps(good))
+        change(bad)
+        state_path.write_text(json.dumps(bad))
+        with pytest.raises(RunExists, match=rf"is not a valid state: {field}"):
+            League(cfg, out, progress=False).run()
+    state_path.write_text(json.dumps(good))
+    assert League(cfg, out, progress=False).run()["status"] == "done"

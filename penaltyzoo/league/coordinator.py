@@ -54,6 +54,7 @@ from penaltyzoo.league.metrics import summarise
 from penaltyzoo.league.progress import league_bar, show_progress
 from penaltyzoo.league.results import Results, take_snapshots
 from penaltyzoo.league.state import STATE_VERSION, CheckpointStore, LeagueState, initial_state
+from penaltyzoo.league.state_schema import LeagueStateSchema
 from penaltyzoo.league.tasks import Task, run_task
 from penaltyzoo.play.records import RecordWriter, truncate_records
 from penaltyzoo.train.config import config_to_dict
@@ -98,7 +99,8 @@ class League:
         self.echo = echo
         self.tensorboard = tensorboard and cfg.run.tensorboard    # curves (train/tensorboard.py)
         self.env_kwargs = cfg.resolved_env()
-        self.folder = RunFolder(self.dir, "league", "league", STATE_VERSION, kind="league")
+        self.folder = RunFolder(self.dir, "league", "league", STATE_VERSION, kind="league",
+                                schema=LeagueStateSchema)
         self.store = CheckpointStore(self.folder)
         self.planner = Planner(cfg, self.seed, self.env_kwargs, self.store)
         # wall seconds by phase in this process (not saved: benchmarks/league_speed.py reads it)

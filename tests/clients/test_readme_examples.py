@@ -15,7 +15,7 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 # smaller budgets, same calls
 CUTS = {"learn(40_000)": "learn(512)", "max_steps=10_000": "max_steps=400",
         "STEPS = 4000": "STEPS = 240", "range(6)": "range(1)"}
-NEEDS = {"pettingzoo.make(": "pettingzoo", "supersuit": "supersuit", "ray.rllib": "ray",
+NEEDS = {"pettingzoo.make(": "pettingzoo", "supersuit": "supersuit", "ray.rllib": "ray.rllib",
          "tianshou": "tianshou", "torchrl": "torchrl", "agilerl": "agilerl"}
 SLOW = ("ray.rllib", "agilerl", "supersuit")
 
@@ -41,8 +41,10 @@ def test_the_section_has_an_example_per_library():
 
 @pytest.mark.parametrize(("code", "lib"), _params())
 def test_the_example_runs(code, lib, tmp_path):
-    if importlib.util.find_spec(lib) is None:
-        pytest.skip(f"{lib} is not installed (the clients extra)")
+    try:       # imported, not only found: the test extra's ray has no RLlib dependencies
+        importlib.import_module(lib)
+    except ImportError as err:
+        pytest.skip(f"{lib} is not usable here ({err}): it comes with the clients extra")
     for old, new in CUTS.items():
         code = code.replace(old, new)
     done = subprocess.run([sys.executable, "-c", "import torch; torch.set_num_threads(1)\n" + code],
