@@ -1,6 +1,7 @@
 """Issue 15: ``kill -9`` at random moments of a short training run and of a small league,
 resumed each time: the records and the summary are those of an uninterrupted run, with no trial
-lost and none counted twice.  N = 10 kills of each here; more under ``-m slow``."""
+lost and none counted twice.  N = 10 kills of each in every run (CI's too); 30 of each under
+``-m soak`` (about 4 minutes, left out of the default run to keep the suite in CI's time)."""
 
 from __future__ import annotations
 
@@ -70,6 +71,7 @@ def test_random_kills_of_a_league_resume_to_the_uninterrupted_league(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.soak
 @pytest.mark.parametrize("kind, text", [("train", TRAIN_TOML), ("league", LEAGUE_TOML)])
 def test_many_random_kills_resume_to_the_uninterrupted_run(tmp_path, kind, text):
     _crash_test(tmp_path, kind, text, kills=30, seed=1015)
