@@ -88,6 +88,34 @@ def test_a_second_league_on_a_running_folder_is_refused(work, gate):
     assert (out / "summary.json").exists()
 
 
+@pytest.mark.parametrize("command", ["train", "league"])
+def test_two_processes_started_together_one_runs_the_other_is_refused(work, gate, command):
+    """Started at the same moment, gated so that neither can finish before the other meets the
+    folder: exactly one takes the lock and runs to a complete folder, the other is refused
+    naming it."""
+    out = work["root"] / f"together-{command}"
+    both = [start(command, work[command], "--out", out, "--no-progress", gate=gate)
+            for _ in range(2)]
+    t0 = time.monotonic()
+    while sum(p.poll() is not None for p in both) == 0:       # the loser exits, refused
+        assert time.monotonic() - t0 < 900, "neither process met the other"
+        time.sleep(0.05)
+    loser = next(p for p in both if p.poll() is not None)
+    winner = next(p for p in both if p is not loser)
+    _held(out, winner, "the winner")
+    gate.unlink()
+    _, err = loser.communicate()
+    assert loser.returncode == 2, err
+    assert f"is in use by PID {winner.pid}" in err and "Traceback" not in err
+    assert winner.wait(1800) == 0, winner.communicate()[1]
+    if command == "train":
+        assert len(records(out)) == TRAIN_TRIALS
+        assert_same_run(out, work["ref"])
+    else:
+        assert json.loads((out / "state.json").read_text())["stage"] == "done"
+        assert (out / "summary.json").exists()
+
+
 def test_an_experiment_on_a_running_seed_folder_is_refused(work, gate):
     root = work["root"] / "exp"
     first = start("train", work["train"], "--out", root / "tiny" / "seed5", "--seed", "5",

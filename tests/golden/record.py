@@ -12,6 +12,7 @@ times, provenance, run-folder paths) is left out; everything else must match bit
 from __future__ import annotations
 
 import json
+import os
 import re
 import subprocess
 import sys
@@ -28,10 +29,19 @@ CLI = "import sys; from penaltyzoo.cli import main; sys.exit(main())"
 _VOLATILE = {"wall_seconds", "provenance", "run_dir", "created", "command"}
 
 
+# numpy's OpenBLAS picks its matrix kernels by CPU, and kernels that sum in another order give
+# other float32 roundings, on which a training run's later trials diverge: these goldens, taken
+# where OpenBLAS ran its Haswell (AVX2) kernels, differed on an AVX-512 machine (SkylakeX
+# kernels) in 4 of 10 checks and matched again with the kernels pinned.  Pinned here, the
+# goldens compare the package's code, not the machine's CPU.
+KERNELS = {"OPENBLAS_CORETYPE": "Haswell"}
+
+
 def cli(*args: str, cwd: Path) -> str:
-    """Run ``penaltyzoo ARGS`` in a fresh interpreter; its standard output."""
+    """Run ``penaltyzoo ARGS`` in a fresh interpreter, with the :data:`KERNELS` pinned; its
+    standard output."""
     done = subprocess.run([sys.executable, "-c", CLI, *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=1800)
+                          text=True, timeout=1800, env={**os.environ, **KERNELS})
     if done.returncode != 0:
         raise RuntimeError(f"penaltyzoo {' '.join(args)} failed ({done.returncode}):\n"
                            f"{done.stdout}\n{done.stderr}")
