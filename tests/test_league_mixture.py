@@ -11,7 +11,7 @@ from scipy.stats import chisquare
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.config import parse_league_config
-from penaltyzoo.league.exploitability import measure_league, nash_conv_table
+from penaltyzoo.league.exploitability import chosen_keeper, measure_league, nash_conv_table
 from penaltyzoo.league.mixture import LeagueMixture
 from penaltyzoo.play.agent import build_agent, make_agent, resolve
 from penaltyzoo.play.match import Match
@@ -115,6 +115,10 @@ def test_league_eval_measures_both_best_responses(made_league):
     assert s["nash_conv"] == pytest.approx(s["keeper_best_response"]
                                            - s["kicker_best_response"])
     assert t["kicker_best_shot"] in m["shots"] and t["keeper_best_plan"] in m["plans"]
+    # reported: the chosen responses on their fresh trials, not the figures they won on
+    trials, saves = m["chosen_shot"]["counts"]
+    assert trials == 30 and s["kicker_best_response"] == saves / trials
+    assert t["selected"]["kicker_best_response"] == min(v / n for n, v in m["vs_shots"])
     for k in s:
         assert t[k]["low"] <= t[k]["high"]
     # cached: a second call reads the saved measurements
@@ -122,4 +126,46 @@ def test_league_eval_measures_both_best_responses(made_league):
                            dqn_trials=0, progress=False)
     assert again["vs_shots"] == m["vs_shots"]
     assert sorted(p.name for p in (made_league / "league-eval").iterdir()) == [
-        "mixture-40-s0.json", "plans-5-s0.json", "shots-30-s0.json"]
+        "fresh-plan-5-s0.json", "fresh-shot-30-s0.json", "mixture-40-s0.json",
+        "plans-5-s0.json", "shots-30-s0.json"]
+
+
+def _measurements(shots, plans, mixture, chosen_shot, chosen_plan, dqn=None):
+    return {"seed": 0, "shots": [f"s{i}" for i in range(len(shots))],
+            "plans": [f"p{i}" for i in range(len(plans))], "vs_shots": shots,
+            "plans_vs": plans, "mixture": mixture, "dqn": dqn,
+            "chosen_shot": {"label": "s1", "counts": chosen_shot},
+            "chosen_keeper": {"label": "p0", "kind": "plan", "counts": chosen_plan}}
+
+
+def test_nash_conv_reports_the_chosen_responses_on_fresh_trials_not_their_winning_figures():
+    # s1 won at 10% and p0 at 70% by luck; measured again they are 30% and 50%
+    m = _measurements(shots=[[100, 40], [100, 10], [100, 35]], plans=[[100, 70], [100, 45]],
+                      mixture=[400, 160], chosen_shot=[100, 30], chosen_plan=[100, 50])
+    t = nash_conv_table(m, draws=200)
+    assert t["kicker_best_response"]["value"] == pytest.approx(0.30)
+    assert t["keeper_best_response"]["value"] == pytest.approx(0.50)
+    assert t["nash_conv"]["value"] == pytest.approx(0.20)          # not 0.70 - 0.10
+    assert t["selected"] == {"kicker_best_response": 0.10, "keeper_best_response": 0.70}
+
+
+def test_a_trained_keeper_that_beats_every_plan_is_the_keepers_choice_on_its_fresh_trials():
+    dqn = {"keeper": "dqn", "eval": {"trials": 100, "saves": 80},
+           "fresh_eval": {"trials": 100, "saves": 72}}
+    m = _measurements([[100, 10]], [[100, 70]], [100, 50], [100, 12], [100, 0], dqn)
+    chosen = chosen_keeper(m, plans=[], measure_plan=lambda plan: pytest.fail("not a plan"))
+    assert chosen["kind"] == "trained" and chosen["counts"] == [100, 72]
+
+
+def test_league_eval_writes_the_chosen_responses_fresh_figures(made_league, capsys):
+    from penaltyzoo.cli import main
+
+    assert main(["league-eval", str(made_league), "--shot-trials", "20", "--plan-trials", "4",
+                 "--mixture-trials", "20", "--dqn-trials", "0", "--backend", "serial",
+                 "--no-progress"]) == 0
+    assert "NashConv" in capsys.readouterr().out
+    md = (made_league / "league-eval.md").read_text()
+    assert "measured again on fresh ones" in md and "on 20 fresh trials" in md
+    saved = json.loads((made_league / "league-eval.json").read_text())
+    assert saved["measurements"]["chosen_shot"]["counts"][0] == 20
+    assert saved["results"]["kicker_best_shot"] == saved["measurements"]["chosen_shot"]["label"]

@@ -113,17 +113,26 @@ def train_keeper(env_kwargs: Mapping[str, Any], keeper: AgentPayload, opponent: 
 
 def learned_response(env_kwargs: Mapping[str, Any], keeper: AgentPayload,
                      opponent: AgentPayload, train_trials: int, eval_trials: int, seed: int,
-                     backend: Backend | None) -> dict[str, Any]:
+                     backend: Backend | None, fresh_eval_trials: int = 0) -> dict[str, Any]:
     """A keeper trained from its payload against ``opponent`` for ``train_trials`` trials, then
     evaluated frozen against it for ``eval_trials``: the counts of both, as plain data.  Seeds
-    derive from ``seed`` by name."""
+    derive from ``seed`` by name.  With ``fresh_eval_trials``, a second evaluation on other
+    trials (``fresh_eval``): what to report if this keeper is chosen on its first one."""
     trained = train_keeper(env_kwargs, keeper, opponent, train_trials,
                            lambda k: derive_seed(seed, "train", k), backend)
     frozen = replace(keeper, label=f"{keeper.label}-trained", checkpoint=trained.checkpoint)
-    (counts,) = play_cells(env_kwargs, [Cell(frozen, opponent, eval_trials,
-                                             derive_seed(seed, "eval"))], backend)
-    return {"keeper": keeper.spec, "args": dict(keeper.args), "opponent": opponent.label,
-            "train_trials": train_trials, "seed": seed,
-            "curve": [[c.trials, c.saves] for c in trained.curve],
-            "eval": {"trials": counts.trials, "saves": counts.saves, "misses": counts.misses},
-            "stats": trained.stats}
+    cells = [Cell(frozen, opponent, eval_trials, derive_seed(seed, "eval"))]
+    if fresh_eval_trials:
+        cells.append(Cell(frozen, opponent, fresh_eval_trials, derive_seed(seed, "fresh eval")))
+    counts = play_cells(env_kwargs, cells, backend)
+    out = {"keeper": keeper.spec, "args": dict(keeper.args), "opponent": opponent.label,
+           "train_trials": train_trials, "seed": seed,
+           "curve": [[c.trials, c.saves] for c in trained.curve],
+           "eval": _plain(counts[0]), "stats": trained.stats}
+    if fresh_eval_trials:
+        out["fresh_eval"] = _plain(counts[1])
+    return out
+
+
+def _plain(counts: Counts) -> dict[str, int]:
+    return {"trials": counts.trials, "saves": counts.saves, "misses": counts.misses}
