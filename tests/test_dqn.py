@@ -18,8 +18,10 @@ import numpy as np
 import pytest
 import torch
 
+import penaltyzoo
 from agents.dqn import DQNConfig, DQNKeeper, ReplayBuffer, numpy_forward
 from agents.dqn.backends import NumpyBackend, TorchBackend
+from agents.dqn.diagnostics import progress
 from penaltyzoo.envs.observations import SignedPermutation
 from penaltyzoo.play.agent import Agent, AgentContext
 
@@ -823,3 +825,19 @@ def test_symmetric_keeper_draws_between_tied_mirror_actions_in_a_self_symmetric_
     picks = [keeper.act(state) for _ in range(400)]
     assert set(picks) == {best, mirror}
     assert 0.4 < picks.count(best) / 400 < 0.6   # argmax would give `best` every time
+
+
+@pytest.mark.parametrize("backend", ["numpy", "torch"])
+def test_the_td_error_in_stats_is_the_last_batchs_mean_absolute_error(backend):
+    env = penaltyzoo.raw_env(keeper_observation="kinematic", keeper_reward="shaped")
+    keeper = penaltyzoo.build_agent("dqn", "keeper", env, seed=0, backend=backend,
+                                    warmup_steps=8, batch_size=8)
+    kicker = penaltyzoo.build_agent("spread", "kicker", env, seed=1)
+    assert keeper.stats()["td_error"] is None                   # no update yet
+    match = penaltyzoo.Match(env, keeper, kicker)
+    for t in range(5):
+        match.play(seed=t)
+    err = keeper.learner.backend.td_errors
+    assert keeper.updates > 0 and err is not None and len(err) == 8
+    assert keeper.stats()["td_error"] == pytest.approx(float(np.abs(err).mean()))
+    assert progress(0.1, 0, 0, 0, None, None, np.array([1.0, -3.0]))["td_error"] == 2.0

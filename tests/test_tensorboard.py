@@ -34,8 +34,10 @@ def test_a_training_run_writes_its_curves(tmp_path):
     summary = TrainingRun(parse_config(TINY), tmp_path / "run", progress=False).run()
     c = curves(tmp_path / "run")
     for tag in ("trial/keeper_reward", "trial/save", "trial/save_rate", "keeper/epsilon",
-                "keeper/loss", "phase/index", "phase/promoted", "eval/save_rate"):
+                "keeper/loss", "keeper/td_error", "phase/index", "phase/promoted",
+                "eval/save_rate"):
         assert tag in c, tag
+    assert all(v > 0 for _, v in c["keeper/td_error"])   # a mean |q - target| of each batch
     assert [s for s, _ in c["trial/save"]] == list(range(60))       # one point per trial
     assert [v for _, v in c["phase/promoted"]] == [1.0, 1.0]
     assert c["eval/save_rate"][-1][1] == pytest.approx(summary["evaluation"]["save_rate"])

@@ -43,6 +43,7 @@ class NumpyBackend:
                  reflection: Reflection | None) -> None:
         self.config, self.online, self.reflection = config, online, reflection
         self.optimizer = NUMPY_OPTIMIZERS[config.optimizer](online, torch_optimizer)
+        self.td_errors: np.ndarray | None = None     # the last batch's q - target
 
     def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
              margin: LargeMargin | None = None) -> float:
@@ -58,7 +59,8 @@ class NumpyBackend:
         else:
             reflected = reflection.actions[actions]
             q = 0.5 * (out[rows, actions] + out[n + rows, reflected])
-        loss, dq = loss_and_gradient(q - targets, cfg.loss, cfg.huber_delta)
+        self.td_errors = q - targets
+        loss, dq = loss_and_gradient(self.td_errors, cfg.loss, cfg.huber_delta)
         grad_out = np.zeros_like(out)
         if reflection is None:
             grad_out[rows, actions] = dq
@@ -97,6 +99,7 @@ class TorchBackend:
         self.config, self.optimizer, self.reflection = config, torch_optimizer, reflection
         # Cached: Module.parameters() walks the module tree, 10 us a call.
         self.params = list(network.parameters())
+        self.td_errors: np.ndarray | None = None     # the last batch's q - target
 
     def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
              margin: LargeMargin | None = None) -> float:
@@ -106,6 +109,7 @@ class TorchBackend:
         q_all = q_torch(self.params, obs, self.reflection)
         q = q_all.gather(1, torch.from_numpy(actions).unsqueeze(1)).squeeze(1)
         target = torch.from_numpy(targets)
+        self.td_errors = (q - target).detach().numpy()
         if cfg.loss == "sse":
             loss = (q - target).pow(2).sum()
         elif cfg.loss == "mse":

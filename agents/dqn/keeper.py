@@ -279,7 +279,7 @@ class DQNKeeper(BaseAgent):
     def stats(self) -> dict[str, Any]:
         """Progress numbers for the runner's progress bar and logs."""
         return progress(self.epsilon, self.steps, self.trials, self.updates, self.last_loss,
-                        self.replay)
+                        self.replay, self.learner.backend.td_errors if self.learner else None)
 
     def diagnostics(self, sample: int = 2000) -> dict[str, Any]:
         """Dead ReLU units and a collapsed policy, measured on ``sample`` replay observations
