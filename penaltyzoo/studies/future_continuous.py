@@ -82,10 +82,9 @@ def verdict(m: dict[str, Any]) -> dict[str, Any]:
 def section(r: StudyResults) -> list[str]:
     m = r.measures.get("continuous")
     if not m:
-        return ["## Continuous dash parameters", "", "Not measured."]
+        return ["Not measured."]
     head = "| keeper | " + " | ".join(f"power {p:g}" for p in m["powers"]) + " |"
-    lines = ["## Continuous dash parameters", "",
-             f"Greedy save rate against the spread (-30..30 deg) at each power, {m['trials']} "
+    lines = [f"Greedy save rate against the spread (-30..30 deg) at each power, {m['trials']} "
              "fresh trials a cell; learners: median over their seeds (each seed in brackets).",
              "", head, "|---" * (len(m["powers"]) + 1) + "|"]
     for label, rates in m["oracles"].items():

@@ -84,9 +84,8 @@ def _rate(rows: dict[str, Any], key: str) -> str:
 def section(r: StudyResults) -> list[str]:
     m = r.measures.get("general")
     if not m:
-        return ["## A general keeper", "", "Not measured."]
-    lines = ["## A general keeper", "",
-             f"Greedy save rates, {m['trials']} fresh trials a cell, median over seeds (each "
+        return ["Not measured."]
+    lines = [f"Greedy save rates, {m['trials']} fresh trials a cell, median over seeds (each "
              "seed in brackets): over the keeper's own shots (6-20 m, up to 60 deg off the "
              "goal's normal, power 40-100 at uniform points of the mouth) beside the oracle on "
              "the same trial seeds, and on the thesis's penalties (the spread at power 40).", "",
@@ -105,9 +104,10 @@ def section(r: StudyResults) -> list[str]:
         if v["met"] is None:
             lines.append(f"- `{config}`: no trained run to measure.")
             continue
-        lines.append(f"- `{config}`: the oracle saves {v['gap_points']:+.1f} points more over "
-                     f"its shots; the target (within {TARGET_POINTS:g}) is "
-                     f"{'met' if v['met'] else 'not met'}.")
+        gap = v["gap_points"]
+        lines.append(f"- `{config}`: over its shots the keeper saves {abs(gap):.1f} points "
+                     f"{'fewer' if gap > 0 else 'more'} than the oracle; the target (at most "
+                     f"{TARGET_POINTS:g} fewer) is {'met' if v['met'] else 'not met'}.")
     return lines
 
 

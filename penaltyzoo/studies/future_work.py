@@ -120,6 +120,6 @@ def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: P
            if k != "keeper_reward"}
     md = _opening(r, command, oracle_limit(env, LIMIT_TRIALS, seeds[0]))
     for comparison in chosen:
-        md += [f"## {comparison.title}", "", *comparison.section(r)]
+        md += [f"## {comparison.title}", "", *comparison.section(r), ""]
     out.mkdir(parents=True, exist_ok=True)
     return atomic_write_text(out / REPORT, "\n".join(md) + "\n")
