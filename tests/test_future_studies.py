@@ -43,4 +43,4 @@ def test_the_general_comparison_compares_with_the_oracle_on_the_same_shots(tmp_p
     v = future_general.verdict(m["general"]["future-general"])
     assert round(v["gap_points"], 6) == 10.0 and not v["met"]
     text = "\n".join(future_general.section(_results(tmp_path, "general", m)))
-    assert "+10.0 points" in text and "not met" in text
+    assert "10.0 points fewer than the oracle" in text and "not met" in text

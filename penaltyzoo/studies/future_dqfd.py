@@ -23,6 +23,7 @@ from penaltyzoo.studies.thesis_results import md_table
 BASE = "beyond-shaped"
 DEMOS = {0: "future-dqfd-0", 100: "future-dqfd-100", 1000: "future-dqfd-1000"}
 ONE_SIDED = "future-dqfd-one-sided"
+BEYOND_REGIME = "future-dqfd-1000-beyond"   # pre-trained, then trained as the beyond keeper
 
 
 def _target(r: StudyResults) -> list[str]:
@@ -64,16 +65,22 @@ def section(r: StudyResults) -> list[str]:
     rows += [(DEMOS[n], f"{n}" + (" (DQfD's exploration, no pre-training)" if n == 0 else ""))
              for n in DEMOS]
     rows.append((ONE_SIDED, "1000, left shots only"))
+    rows.append((BEYOND_REGIME, "1000, then the beyond keeper's regime"))
     md = ["Pre-training as DQfD's: gradient steps on the demonstrated transitions alone, the "
           "TD loss plus the large-margin loss that ranks the oracle's action first "
-          "(`agents/dqn/margin.py`), then the demonstrations kept in the replay and training as "
-          "before. The pre-trained keepers explore little (no random warm-up, epsilon 0.05 to "
-          "0.02, as DQfD's 0.01); `future-dqfd-0` is that schedule with no demonstrations, the "
-          "control that shows what the schedule alone does.", "",
-          config_table(r, rows, ["config", "demonstration trials"]), ""]
+          "(`agents/dqn/margin.py`), then the demonstrations kept in the replay. Training then "
+          "follows DQfD's regime: no random warm-up, epsilon 0.01 throughout, one update a "
+          "step, and after each an update on a batch of demonstrations with the margin loss "
+          "(DQfD's full loss). `future-dqfd-0` is that regime with no demonstrations, the "
+          "control that shows what the regime alone does; `future-dqfd-1000-beyond` is "
+          "pre-trained alike and then trained in the beyond keeper's regime (4 updates a step, "
+          "epsilon 0.05 to 0.02, no margin loss), which shows what the regime does to a "
+          "pre-trained keeper. The regime was chosen on seeds 101-106, apart from this study's.",
+          "", config_table(r, rows, ["config", "demonstration trials"]), ""]
     md += _target(r) + [""] + _side(r)
     return md
 
 
 COMPARISONS = [Comparison(name="dqfd", title="Pre-training from demonstrations (DQfD)",
-                          configs=[BASE, *DEMOS.values(), ONE_SIDED], section=section)]
+                          configs=[BASE, *DEMOS.values(), ONE_SIDED, BEYOND_REGIME],
+                          section=section)]
