@@ -62,7 +62,7 @@ def _side(r: StudyResults) -> list[str]:
 
 def section(r: StudyResults) -> list[str]:
     rows = [(BASE, "0 (the beyond keeper, its own exploration)")]
-    rows += [(DEMOS[n], f"{n}" + (" (DQfD's exploration, no pre-training)" if n == 0 else ""))
+    rows += [(DEMOS[n], f"{n}" + (" (DQfD's regime, no pre-training)" if n == 0 else ""))
              for n in DEMOS]
     rows.append((ONE_SIDED, "1000, left shots only"))
     rows.append((BEYOND_REGIME, "1000, then the beyond keeper's regime"))
