@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
                                   budget, backend,
                                   lambda cfg: reference_value(cfg.resolved_env()),
                                   progress=not args.no_progress, command=command_line())
-    path = write_study_report(result, args.out, provenance(command_line(), seeds[0]),
+    path = write_study_report(result, args.out, provenance(command_line(), list(seeds)),
                               references.get)
     print(f"written: {path}")
     return 0
