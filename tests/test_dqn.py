@@ -840,4 +840,16 @@ def test_the_td_error_in_stats_is_the_last_batchs_mean_absolute_error(backend):
     err = keeper.learner.backend.td_errors
     assert keeper.updates > 0 and err is not None and len(err) == 8
     assert keeper.stats()["td_error"] == pytest.approx(float(np.abs(err).mean()))
-    assert progress(0.1, 0, 0, 0, None, None, np.array([1.0, -3.0]))["td_error"] == 2.0
+    assert progress(0.1, 0, 0, 0, None, None, 2.0)["td_error"] == 2.0
+
+
+def test_the_td_error_is_in_the_checkpoint_so_a_resumed_keeper_reports_it(tmp_path):
+    env = penaltyzoo.raw_env(keeper_observation="kinematic", keeper_reward="shaped")
+    keeper = penaltyzoo.build_agent("dqn", "keeper", env, seed=0, warmup_steps=8, batch_size=8)
+    match = penaltyzoo.Match(env, keeper, penaltyzoo.build_agent("spread", "kicker", env, 1))
+    for t in range(5):
+        match.play(seed=t)
+    keeper.save(tmp_path / "k.ckpt")
+    again = penaltyzoo.build_agent("dqn", "keeper", env, seed=0, warmup_steps=8, batch_size=8)
+    again.load(tmp_path / "k.ckpt")
+    assert again.stats()["td_error"] == keeper.stats()["td_error"] is not None

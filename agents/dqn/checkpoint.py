@@ -172,3 +172,12 @@ def checked_counters(ckpt: dict[str, Any]) -> tuple[tuple[int, int, int], float 
         raise ValueError(f"last_loss is {last_loss!r}")
     steps, trials, updates = (int(c) for c in counters)
     return (steps, trials, updates), last_loss
+
+
+def checked_td_error(ckpt: dict[str, Any]) -> float | None:
+    """The checkpoint's ``last_td_error`` (None in checkpoints older than it); ``ValueError``
+    if it is neither a float nor None."""
+    value = ckpt.get("last_td_error")
+    if value is not None and not isinstance(value, float):
+        raise ValueError(f"last_td_error is {value!r}")
+    return value

@@ -18,18 +18,16 @@ from agents.dqn.symmetry import Reflection, q_numpy
 
 
 def progress(epsilon: float, steps: int, trials: int, updates: int, loss: float | None,
-             replay: ReplayBuffer | None, td_errors: np.ndarray | None = None
-             ) -> dict[str, Any]:
+             replay: ReplayBuffer | None, td_error: float | None = None) -> dict[str, Any]:
     """The numbers of a runner's progress bar, logs and TensorBoard curves; ``td_error`` is the
-    mean absolute TD error of the last update's batch (None before one, and after a resume
-    until the next)."""
+    mean absolute TD error of the last update's batch (None before one)."""
     return {
         "epsilon": epsilon,
         "steps": steps,
         "trials": trials,
         "updates": updates,
         "loss": loss,
-        "td_error": None if td_errors is None else float(np.abs(td_errors).mean()),
+        "td_error": td_error,
         "replay": 0 if replay is None else len(replay),
     }
 

@@ -28,6 +28,7 @@ from agents.dqn.checkpoint import (
     WHAT,
     checked_counters,
     checked_rng_state,
+    checked_td_error,
     content,
     read_checkpoint,
     require_fit,
@@ -94,6 +95,7 @@ class DQNKeeper(BaseAgent):
         self.trials = 0       # finished training trials (drive epsilon)
         self.updates = 0      # gradient steps
         self.last_loss: float | None = None
+        self.last_td_error: float | None = None   # mean |q - target| of the last batch
         self.learner: Learner | None = None
         self.replay: ReplayBuffer | None = None
         self._segments = SegmentLog()      # what save_incremental wrote so far
@@ -133,7 +135,7 @@ class DQNKeeper(BaseAgent):
         )
         self._attach(learner, replay)
         self.steps = self.trials = self.updates = 0
-        self.last_loss = None
+        self.last_loss = self.last_td_error = None
 
     def _attach(self, learner: Learner, replay: ReplayBuffer) -> None:
         self.learner, self.replay = learner, replay
@@ -248,6 +250,7 @@ class DQNKeeper(BaseAgent):
     def _update(self) -> None:
         """One gradient step on a sampled batch, then the soft target update."""
         self.last_loss = self.learner.update(self.replay)
+        self.last_td_error = float(np.abs(self.learner.backend.td_errors).mean())
         self.updates += 1
 
     def td_targets(
@@ -279,7 +282,7 @@ class DQNKeeper(BaseAgent):
     def stats(self) -> dict[str, Any]:
         """Progress numbers for the runner's progress bar and logs."""
         return progress(self.epsilon, self.steps, self.trials, self.updates, self.last_loss,
-                        self.replay, self.learner.backend.td_errors if self.learner else None)
+                        self.replay, self.last_td_error)
 
     def diagnostics(self, sample: int = 2000) -> dict[str, Any]:
         """Dead ReLU units and a collapsed policy, measured on ``sample`` replay observations
@@ -310,6 +313,7 @@ class DQNKeeper(BaseAgent):
             "trials": self.trials,
             "updates": self.updates,
             "last_loss": self.last_loss,
+            "last_td_error": self.last_td_error,
         })
         return ckpt
 
@@ -375,10 +379,11 @@ class DQNKeeper(BaseAgent):
                 replay.total = int(manifest["total"])
             rng_state = checked_rng_state(ckpt["rng"])
             counters, last_loss = checked_counters(ckpt)
+            last_td_error = checked_td_error(ckpt)
         self._attach(learner, replay)
         self._segments = SegmentLog()
         if manifest is not None:
             self._segments.restore(path.parent, replay, manifest)
         self.rng.bit_generator.state = rng_state  # in place: the replay shares this generator
         self.steps, self.trials, self.updates = counters
-        self.last_loss = last_loss
+        self.last_loss, self.last_td_error = last_loss, last_td_error
