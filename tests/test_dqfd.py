@@ -17,6 +17,7 @@ from agents.demonstrations import (
 from agents.dqn.dqfd import DQfDKeeper
 from agents.dqn.margin import LargeMargin
 from agents.dqn.replay import ReplayBuffer
+from agents.dqn.torch_view import margin_torch
 from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.agent import AgentContext, agent_context, build_agent
@@ -89,7 +90,7 @@ def test_margin_loss_numpy_matches_torch_and_its_gradient():
     m = LargeMargin(0.8, 0.5)
     value, grad = m.numpy(q, a)
     qt = torch.tensor(q, requires_grad=True)
-    lt = m.torch(qt, torch.tensor(a))
+    lt = margin_torch(m, qt, torch.tensor(a))
     lt.backward()
     assert value == pytest.approx(lt.item(), rel=1e-6)
     np.testing.assert_allclose(grad, qt.grad.numpy(), atol=1e-7)

@@ -20,8 +20,10 @@ import torch
 
 import penaltyzoo
 from agents.dqn import DQNConfig, DQNKeeper, ReplayBuffer, numpy_forward
-from agents.dqn.backends import NumpyBackend, TorchBackend
+from agents.dqn.backends import NumpyBackend
+from agents.dqn.container import read_tree, write_tree
 from agents.dqn.diagnostics import progress
+from agents.dqn.torch_view import TorchBackend
 from penaltyzoo.envs.observations import SignedPermutation
 from penaltyzoo.play.agent import Agent, AgentContext
 
@@ -477,11 +479,38 @@ def test_resume_from_a_checkpoint_is_bit_identical(tmp_path):
     assert [p.name for p in path.parent.iterdir()] == ["keeper.pt"]  # no temporary left
 
 
-def test_checkpoint_holds_only_tensors_and_primitives(tmp_path):
+def _as_tensors(value):
+    """A checkpoint tree as ``torch.save`` wrote it before the array archive: tensors."""
+    if isinstance(value, np.ndarray):
+        return torch.from_numpy(value.copy())
+    if isinstance(value, dict):
+        return {k: _as_tensors(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(_as_tensors(v) for v in value)
+    return value
+
+
+def test_a_checkpoint_written_by_torch_save_still_loads_and_resumes(tmp_path):
+    n = 253
+    uninterrupted = _resume_keeper()
+    run_steps(uninterrupted, Corridor(seed=2), 2 * n)
+    first = _resume_keeper()
+    env = Corridor(seed=2)
+    run_steps(first, env, n)
+    first.save(tmp_path / "new.pt")
+    torch.save(_as_tensors(read_tree(tmp_path / "new.pt")), tmp_path / "old.pt")
+    resumed = _resume_keeper()
+    resumed.load(tmp_path / "old.pt")
+    assert_same_state(first, resumed)
+    run_steps(resumed, env, n)
+    assert_same_state(uninterrupted, resumed)
+
+
+def test_checkpoint_holds_only_arrays_and_primitives(tmp_path):
     keeper = make_keeper(warmup_steps=10, train_every=2)
     play_bandit(keeper, CueBandit(), 30)
     keeper.save(tmp_path / "k.pt")
-    ckpt = torch.load(tmp_path / "k.pt", weights_only=True)
+    ckpt = read_tree(tmp_path / "k.pt")
 
     def check(value):
         if isinstance(value, dict):
@@ -492,7 +521,7 @@ def test_checkpoint_holds_only_tensors_and_primitives(tmp_path):
             for v in value:
                 check(v)
         else:
-            assert value is None or isinstance(value, (torch.Tensor, bool, int, float, str))
+            assert value is None or isinstance(value, (np.ndarray, bool, int, float, str))
 
     check(ckpt)
     assert ckpt["format"] == "penaltyzoo-dqn" and ckpt["config"]["hidden"] == [10, 10]
@@ -511,7 +540,7 @@ def test_load_errors(tmp_path):
     with pytest.raises(FileNotFoundError, match="nope.pt"):
         keeper.load(missing)
 
-    ckpt = torch.load(good, weights_only=True)
+    ckpt = read_tree(good)
     bad = {
         "truncated": data[: len(data) // 2],
         "random": np.random.default_rng(0).bytes(4096),
@@ -519,14 +548,16 @@ def test_load_errors(tmp_path):
     }
     for name, blob in bad.items():
         (tmp_path / f"{name}.pt").write_bytes(blob)
-    torch.save([1, 2, 3], tmp_path / "list.pt")
-    torch.save({k: v for k, v in ckpt.items() if k != "optimizer"}, tmp_path / "nokey.pt")
-    torch.save({**ckpt, "format": "something-else"}, tmp_path / "tag.pt")
-    torch.save({**ckpt, "q_network": {"0.weight": torch.zeros(3)}}, tmp_path / "weights.pt")
+    write_tree(tmp_path / "list.pt", [1, 2, 3])
+    write_tree(tmp_path / "nokey.pt", {k: v for k, v in ckpt.items() if k != "optimizer"})
+    write_tree(tmp_path / "tag.pt", {**ckpt, "format": "something-else"})
+    write_tree(tmp_path / "weights.pt", {**ckpt, "q_network": {"0.weight": np.zeros(3, "f4")}})
+    torch.save({"0.weight": torch.zeros(3)}, tmp_path / "old-weights.pt")   # torch's format
 
     before = [p.clone() for p in keeper.q_network.parameters()]
     for name, reason in [("truncated", ""), ("random", ""), ("empty", ""), ("list", "dict"),
-                         ("nokey", "optimizer"), ("tag", "format"), ("weights", "")]:
+                         ("nokey", "optimizer"), ("tag", "format"), ("weights", ""),
+                         ("old-weights", "format")]:
         path = tmp_path / f"{name}.pt"
         with pytest.raises(ValueError, match="corrupt or not a penaltyzoo DQN checkpoint") as err:
             keeper.load(path)
@@ -564,11 +595,11 @@ def test_an_interrupted_save_keeps_the_previous_checkpoint(tmp_path, monkeypatch
     before = path.read_bytes()
     play_bandit(keeper, CueBandit(), 20)
 
-    def dies_halfway(obj, f, *args, **kwargs):
-        f.write(b"half a checkpoint")
+    def dies_halfway(f, *args, **kwargs):   # in the middle of serialising the arrays
+        f.write(b"half an array")
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(torch, "save", dies_halfway)
+    monkeypatch.setattr(np.lib.format, "write_array", dies_halfway)
     with pytest.raises(KeyboardInterrupt):
         keeper.save(path)
     assert path.read_bytes() == before
@@ -753,12 +784,12 @@ def test_numpy_updates_equal_torch_autograd_updates(kw):
     np.testing.assert_allclose(fast.online.theta, slow.online.theta, rtol=1e-4, atol=1e-5)
     np.testing.assert_allclose(fast.target.theta, slow.target.theta, rtol=1e-4, atol=1e-5)
     # the optimisers' states agree too, as the checkpoints hold them
-    a, b = fast.optimizer.state_dict()["state"], slow.optimizer.state_dict()["state"]
+    a, b = fast.learner.optimizer_state()["state"], slow.learner.optimizer_state()["state"]
     assert a.keys() == b.keys()
     for i in a:
+        assert a[i].keys() == b[i].keys()
         for name in a[i]:
-            np.testing.assert_allclose(a[i][name].numpy(), b[i][name].numpy(), rtol=1e-4,
-                                       atol=1e-6)
+            np.testing.assert_allclose(a[i][name], b[i][name], rtol=1e-4, atol=1e-6)
     # and the modules see what numpy computed (shared memory)
     x = torch.rand(4, OBS_DIM)
     with torch.no_grad():
@@ -794,7 +825,7 @@ def test_a_pickled_keeper_still_shares_its_weights_with_its_modules():
     fast, _ = _filled_pair(lr=0.01)
     copy = pickle.loads(pickle.dumps(fast))
     copy._update()
-    assert copy.q_network[0].weight.data_ptr() == copy.online.params[0].data_ptr()
+    assert copy.q_network[0].weight.data_ptr() == copy.online.params[0].ctypes.data
     np.testing.assert_array_equal(copy.q_network[0].weight.detach().numpy(),
                                   copy.online.layers[0][0])
     assert not np.array_equal(copy.online.theta, fast.online.theta)

@@ -7,10 +7,10 @@ from __future__ import annotations
 import json
 
 import pandas as pd
-import torch
 
 import penaltyzoo.league.state as league_state
 import penaltyzoo.league.tasks as league_tasks
+from agents.dqn.container import read_tree
 from penaltyzoo.play.records import read_records
 from tests.test_league import run_league
 
@@ -26,11 +26,11 @@ def test_a_dqn_learners_snapshots_hold_its_weights_alone(tmp_path):
     snapshots = [e for e in state["entries"] if e["source"] == "dqn"]
     assert [e["version"] for e in snapshots] == [0, 1, 2]
     full = out / "checkpoints" / learner["checkpoint"]
-    assert "replay" in torch.load(full, weights_only=True)
+    assert "replay" in read_tree(full)
     for e in snapshots:
         path = out / "checkpoints" / e["checkpoint"]
         assert e["checkpoint"] == f"{e['name']}-weights.ckpt"
-        saved = torch.load(path, weights_only=True)
+        saved = read_tree(path)
         assert saved["content"] == "weights" and "replay" not in saved
         assert path.stat().st_size < full.stat().st_size / 4
         assert e["checkpoint"] in state["checksums"]

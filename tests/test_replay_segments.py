@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import torch
 
+from agents.dqn.container import read_tree
 from agents.dqn.replay_segments import SegmentError
 from agents.dqn.sarsa import SarsaKeeper
 from tests.test_dqn import (
@@ -67,7 +67,7 @@ def test_a_checkpoint_writes_only_the_transitions_added_since_the_last_one(tmp_p
         run_steps(keeper, env, 100)
         path = tmp_path / f"keeper-{k:04d}.ckpt"
         keeper.save_incremental(path)
-        segment = torch.load(path.with_suffix(".seg"), weights_only=True)
+        segment = read_tree(path.with_suffix(".seg"))
         assert (segment["start"], segment["end"]) == (seen, keeper.replay.total)
         assert len(segment["rows"]["obs"]) == keeper.replay.total - seen
         seen = keeper.replay.total
@@ -105,7 +105,7 @@ def test_a_save_into_another_folder_writes_the_whole_replay_there(tmp_path):
 def test_an_inline_checkpoint_of_the_previous_format_still_loads(tmp_path):
     keeper, env, _ = _checkpointed(tmp_path, 300, 50)
     keeper.save(tmp_path / "inline.ckpt")                # version 1, the replay inside
-    assert torch.load(tmp_path / "inline.ckpt", weights_only=True)["version"] == 1
+    assert read_tree(tmp_path / "inline.ckpt")["version"] == 1
     fresh = _keeper()
     fresh.load(tmp_path / "inline.ckpt")
     assert_same_state(keeper, fresh)
@@ -141,7 +141,7 @@ def test_a_weights_only_snapshot_plays_as_the_keeper_and_holds_no_replay(tmp_pat
     keeper, _, _ = _checkpointed(tmp_path, 300, 100)
     keeper.save_weights(tmp_path / "frozen.ckpt")
     keeper.save(tmp_path / "full.ckpt")
-    saved = torch.load(tmp_path / "frozen.ckpt", weights_only=True)
+    saved = read_tree(tmp_path / "frozen.ckpt")
     assert saved["content"] == "weights" and "replay" not in saved and "optimizer" not in saved
     assert (tmp_path / "frozen.ckpt").stat().st_size < (tmp_path / "full.ckpt").stat().st_size
     frozen = _keeper()

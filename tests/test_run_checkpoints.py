@@ -8,8 +8,8 @@ from __future__ import annotations
 import json
 
 import pytest
-import torch
 
+from agents.dqn.container import read_tree
 from penaltyzoo.train.config import parse_config
 from penaltyzoo.train.run import RunExists, TrainingRun
 from tests.faults_kit import assert_same_run
@@ -50,8 +50,7 @@ def test_a_run_cut_at_many_points_across_ring_wraps_resumes_to_the_uninterrupted
         r = TrainingRun(cfg, out, progress=False, tensorboard=False, stop_after=stop).run()
         assert r["status"] == "interrupted"
         state = _state(out)
-        manifest = torch.load(out / "checkpoints" / state["keeper_ckpt"],
-                              weights_only=True)["replay"]
+        manifest = read_tree(out / "checkpoints" / state["keeper_ckpt"])["replay"]
         wraps.append(manifest["total"] // 600)
         # the state names the segments and their SHA-256; nothing else is left in the folder
         assert set(state["keeper_files"]) == {s["name"] for s in manifest["segments"]}
@@ -77,11 +76,11 @@ def test_the_bytes_a_checkpoint_writes_do_not_grow_with_the_trials(tmp_path):
         TrainingRun(cfg, out, progress=False, tensorboard=False, stop_after=20).run()
         state = _state(out)
         ckpt = out / "checkpoints" / state["keeper_ckpt"]
-        manifest = torch.load(ckpt, weights_only=True)["replay"]
+        manifest = read_tree(ckpt)["replay"]
         new = manifest["segments"][-1]
         segment = out / "checkpoints" / new["name"]
         assert new["start"] == (manifest["segments"][-2]["end"] if written else 0)
-        rows = torch.load(segment, weights_only=True)["rows"]["obs"]
+        rows = read_tree(segment)["rows"]["obs"]
         assert len(rows) == new["end"] - new["start"]
         written.append((manifest["total"], ckpt.stat().st_size + segment.stat().st_size))
     totals, sizes = zip(*written, strict=True)
@@ -128,7 +127,7 @@ def test_a_run_checkpointed_in_the_previous_format_resumes_to_the_uninterrupted_
     keeper = build_agent("dqn", "keeper", raw_env(**cfg.env), 0, **cfg.keeper.args)
     keeper.load(ckpt)
     keeper.save(ckpt)                           # the previous format: the replay inside
-    assert torch.load(ckpt, weights_only=True)["version"] == 1
+    assert read_tree(ckpt)["version"] == 1
     for name in state.pop("keeper_files"):
         (out / "checkpoints" / name).unlink()
         del state["checksums"][name]

@@ -28,26 +28,31 @@ only teaches the network the pitch's symmetry, and a keeper trained with it can 
 weak side; the equivariant network has it by construction (:mod:`agents.dqn.symmetry`).
 
 Speed: a simulator step costs about 10 us, a torch forward call about 100 us and a torch update
-of the thesis's network about 400 us, nearly all of it per-call overhead.  So the networks'
-parameters live in flat numpy vectors that the torch modules share: the keeper acts with the
-numpy forward pass, computes TD targets and the soft target update (one ``lerp`` of two vectors)
-in numpy, and with ``backend="numpy"`` (the default) also the loss's gradient and the optimiser
-step, with torch's arithmetic; ``backend="torch"`` does those with autograd and the torch
-optimiser, to float32 precision the same and ten times slower here.
+of the thesis's network about 400 us, nearly all of it per-call overhead, and importing torch
+two seconds of CPU.  So the networks' parameters live in flat numpy vectors, initialised as
+torch initialises them: the keeper acts with the numpy forward pass, computes TD targets and the
+soft target update (one ``lerp`` of two vectors) in numpy, and with ``backend="numpy"`` (the
+default) also the loss's gradient and the optimiser step, with torch's arithmetic, and saves its
+checkpoints without torch.  ``backend="torch"`` does the step with autograd and the torch
+optimiser on torch modules that share the vectors, to float32 precision the same and ten times
+slower here; it is the only part that imports torch (with the ``q_network`` views).
 
 Read the package top to bottom, one concept a module:
 
 * :mod:`~agents.dqn.config`: :class:`DQNConfig`, every number, and its validation;
-* :mod:`~agents.dqn.network`: the MLP, its torch forward, its numpy forward (the only one) and
-  its parameters as one flat vector shared with torch;
+* :mod:`~agents.dqn.network`: the MLP's parameters as one flat vector, drawn as torch draws
+  them, and its numpy forward (the only one);
+* :mod:`~agents.dqn.torch_view`: the same network seen from torch, and the torch backend;
 * :mod:`~agents.dqn.symmetry`: the context's reflections and the mirror-equivariant Q;
-* :mod:`~agents.dqn.optimizers`: torch's optimisers and the same arithmetic in numpy;
+* :mod:`~agents.dqn.optimizers`: torch's optimisers' arithmetic in numpy (and
+  :mod:`~agents.dqn.denormals`, the CPU flag they need);
 * :mod:`~agents.dqn.backends`: one gradient step, by hand in numpy or with torch's autograd;
 * :mod:`~agents.dqn.replay`: the replay buffer and its n-step returns;
 * :mod:`~agents.dqn.replay_segments`: the replay checkpointed incrementally, as segment files;
 * :mod:`~agents.dqn.learner`: the networks, the TD targets, one update and the soft target update;
 * :mod:`~agents.dqn.diagnostics`: progress numbers and dead ReLU units;
-* :mod:`~agents.dqn.checkpoint`: checkpoints written atomically, read back with named checks;
+* :mod:`~agents.dqn.checkpoint`: checkpoints written atomically, read back with named checks
+  (:mod:`~agents.dqn.container`: their bytes, an array archive or an older torch file);
 * :mod:`~agents.dqn.keeper`: :class:`DQNKeeper`, which puts them together: setup, acting
   (epsilon-greedy, the greedy cache, tie draws), the update schedule, save and load;
 * :mod:`~agents.dqn.sarsa` and :mod:`~agents.dqn.sarsa_replay`: the SARSA keeper (registered as
@@ -56,14 +61,25 @@ Read the package top to bottom, one concept a module:
 * :mod:`~agents.dqn.margin`: DQfD's large-margin loss, added to the TD loss of a batch.
 """
 
+from agents.dqn.backends import torch_side
 from agents.dqn.checkpoint import CHECKPOINT_FORMAT, CHECKPOINT_VERSION
 from agents.dqn.config import BACKENDS, EPSILON_SCHEDULES, LOSSES, OPTIMIZERS, DQNConfig
 from agents.dqn.keeper import DQNKeeper
-from agents.dqn.network import FlatMLP, build_q_network, mlp_forward, numpy_forward
+from agents.dqn.network import FlatMLP, init_parameters, numpy_forward
 from agents.dqn.replay import ReplayBuffer
+
+_TORCH_NAMES = ("build_q_network", "mlp_forward")
+
+
+def __getattr__(name: str) -> object:
+    # the torch side is imported only when one of its names is asked for
+    if name in _TORCH_NAMES:
+        return getattr(torch_side(), name)
+    raise AttributeError(f"module 'agents.dqn' has no attribute {name!r}")
+
 
 __all__ = [
     "BACKENDS", "CHECKPOINT_FORMAT", "CHECKPOINT_VERSION", "EPSILON_SCHEDULES", "LOSSES",
     "OPTIMIZERS", "DQNConfig", "DQNKeeper", "FlatMLP", "ReplayBuffer", "build_q_network",
-    "mlp_forward", "numpy_forward",
+    "init_parameters", "mlp_forward", "numpy_forward",
 ]

@@ -2,22 +2,24 @@
 
 ``backend="numpy"`` (the default) takes the loss's gradient by hand (:meth:`FlatMLP.backward`)
 and steps a numpy optimiser, with torch's arithmetic; ``backend="torch"`` takes it with autograd
-and steps the torch optimiser.  Both give the same update to float32 precision (a test checks
-it); numpy is ten times faster at the thesis's sizes, where torch is all per-call overhead.
+and steps the torch optimiser (:class:`agents.dqn.torch_view.TorchBackend`, torch imported only
+then).  Both give the same update to float32 precision (a test checks it); numpy is ten times
+faster at the thesis's sizes, where torch is all per-call overhead.
 """
 
 from __future__ import annotations
 
+import importlib
+from types import ModuleType
+from typing import Any, Protocol
+
 import numpy as np
-import torch
-import torch.nn.functional as F
-from torch import nn
 
 from agents.dqn.config import DQNConfig
 from agents.dqn.margin import LargeMargin
 from agents.dqn.network import FlatMLP
 from agents.dqn.optimizers import NUMPY_OPTIMIZERS, clip_grad_norm
-from agents.dqn.symmetry import Reflection, q_torch
+from agents.dqn.symmetry import Reflection
 
 
 def loss_and_gradient(err: np.ndarray, loss: str, huber_delta: float) -> tuple[float, np.ndarray]:
@@ -34,16 +36,19 @@ def loss_and_gradient(err: np.ndarray, loss: str, huber_delta: float) -> tuple[f
 
 
 class NumpyBackend:
-    """The loss's gradient by hand and a numpy optimiser's step on the online network's vector.
+    """The loss's gradient by hand and a numpy optimiser's step on the online network's vector."""
 
-    The optimiser keeps its state in ``torch_optimizer``'s, so checkpoints hold it.
-    """
-
-    def __init__(self, config: DQNConfig, online: FlatMLP, torch_optimizer: torch.optim.Optimizer,
+    def __init__(self, config: DQNConfig, online: FlatMLP, optimizer_state: dict[str, Any] | None,
                  reflection: Reflection | None) -> None:
         self.config, self.online, self.reflection = config, online, reflection
-        self.optimizer = NUMPY_OPTIMIZERS[config.optimizer](online, torch_optimizer)
+        self.optimizer = NUMPY_OPTIMIZERS[config.optimizer](online, config.lr)
+        if optimizer_state is not None:
+            self.optimizer.load_state_dict(optimizer_state)
         self.td_errors: np.ndarray | None = None     # the last batch's q - target
+
+    def state_dict(self) -> dict[str, Any]:
+        """The optimiser's state, as torch's optimiser lays it out (arrays for tensors)."""
+        return self.optimizer.state_dict()
 
     def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
              margin: LargeMargin | None = None) -> float:
@@ -91,46 +96,32 @@ class NumpyBackend:
         return value
 
 
-class TorchBackend:
-    """The same step with torch's autograd and optimiser."""
+# The torch side (agents.dqn.torch_view) is imported by name when it is asked for, as the CLI
+# imports its commands: importing it imports torch, two seconds of CPU no numpy keeper needs.
+TORCH_SIDE = "agents.dqn.torch_view"
 
-    def __init__(self, config: DQNConfig, network: nn.Module,
-                 torch_optimizer: torch.optim.Optimizer, reflection: Reflection | None) -> None:
-        self.config, self.optimizer, self.reflection = config, torch_optimizer, reflection
-        # Cached: Module.parameters() walks the module tree, 10 us a call.
-        self.params = list(network.parameters())
-        self.td_errors: np.ndarray | None = None     # the last batch's q - target
+
+def torch_side() -> ModuleType:
+    """:mod:`agents.dqn.torch_view`, imported now (and torch with it)."""
+    return importlib.import_module(TORCH_SIDE)
+
+
+class Backend(Protocol):
+    """What a learner steps: ``step`` and the optimiser's ``state_dict``; ``td_errors`` holds
+    the last batch's q - target."""
+
+    td_errors: np.ndarray | None
 
     def step(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray,
-             margin: LargeMargin | None = None) -> float:
-        """One step towards ``targets`` on the batch (with ``margin``'s loss of the batch's
-        actions added); returns the loss before it."""
-        cfg = self.config
-        q_all = q_torch(self.params, obs, self.reflection)
-        q = q_all.gather(1, torch.from_numpy(actions).unsqueeze(1)).squeeze(1)
-        target = torch.from_numpy(targets)
-        self.td_errors = (q - target).detach().numpy()
-        if cfg.loss == "sse":
-            loss = (q - target).pow(2).sum()
-        elif cfg.loss == "mse":
-            loss = F.mse_loss(q, target)
-        else:
-            loss = F.huber_loss(q, target, delta=cfg.huber_delta)
-        if margin is not None:
-            loss = loss + margin.torch(q_all, torch.from_numpy(actions))
-        for p in self.params:  # = optimizer.zero_grad(set_to_none=True), faster
-            p.grad = None
-        loss.backward()
-        if cfg.grad_clip is not None:
-            nn.utils.clip_grad_norm_(self.params, cfg.grad_clip)
-        self.optimizer.step()
-        return float(loss.item())
+             margin: LargeMargin | None = None) -> float: ...
+
+    def state_dict(self) -> dict[str, Any]: ...
 
 
-def make_backend(config: DQNConfig, network: nn.Module, online: FlatMLP,
-                 torch_optimizer: torch.optim.Optimizer,
-                 reflection: Reflection | None) -> NumpyBackend | TorchBackend:
-    """The backend ``config.backend`` names, stepping ``network`` (whose vector is ``online``)."""
+def make_backend(config: DQNConfig, online: FlatMLP, optimizer_state: dict[str, Any] | None,
+                 reflection: Reflection | None) -> Backend:
+    """The backend ``config.backend`` names, stepping ``online`` from ``optimizer_state`` (a
+    checkpoint's, or None for a fresh optimiser)."""
     if config.backend == "numpy":
-        return NumpyBackend(config, online, torch_optimizer, reflection)
-    return TorchBackend(config, network, torch_optimizer, reflection)
+        return NumpyBackend(config, online, optimizer_state, reflection)
+    return torch_side().TorchBackend(config, online, optimizer_state, reflection)

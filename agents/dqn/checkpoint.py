@@ -1,8 +1,10 @@
 """DQN checkpoints on disk: written atomically and durably, read back with every check named.
 
-A checkpoint is a dict of tensors and python primitives only (torch's ``weights_only`` loader
-reads it without running any code): the format tag and version, the config, the networks' and
-the optimiser's state dicts, the replay, the random generator's state and the counters.  It
+A checkpoint is a dict of numpy arrays and python primitives only, in an array archive
+(:mod:`agents.dqn.container`: read without running any code, and without torch; one written by
+``torch.save`` before it is read too): the format tag and version, the config, the networks' and
+the optimiser's state dicts (torch's layout), the replay, the random generator's state and the
+counters.  It
 restores everything, so a resumed run continues bit-identically.
 
 Version 1 holds the replay inline (what :meth:`~agents.dqn.keeper.DQNKeeper.save` writes: one
@@ -18,15 +20,14 @@ damaged) is *corrupt*; a sound checkpoint of a differently shaped keeper *does n
 from __future__ import annotations
 
 import contextlib
-import io
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
 from agents.dqn.config import DQNConfig, is_int
+from agents.dqn.container import from_bytes, to_bytes
 from penaltyzoo.core.files import atomic_write_bytes
 from penaltyzoo.play.agent import corrupt_checkpoint
 
@@ -51,9 +52,8 @@ def write_checkpoint(path: str | Path, checkpoint: dict[str, Any]) -> None:
     at any moment leaves the previous checkpoint or this one, never a torn file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    buffer = io.BytesIO()
-    torch.save(checkpoint, buffer)   # serialised whole first: a failure here writes nothing
-    atomic_write_bytes(path, buffer.getvalue())
+    data = to_bytes(checkpoint)   # serialised whole first: a failure here writes nothing
+    atomic_write_bytes(path, data)
 
 
 # --------------------------------------------------------------------------- reading
@@ -104,7 +104,7 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
     if not path.is_file():
         raise FileNotFoundError(f"checkpoint {path} does not exist")
     try:
-        ckpt = torch.load(path, weights_only=True, map_location="cpu")
+        ckpt = from_bytes(path.read_bytes())
     except Exception as err:
         raise corrupt_checkpoint(
             path, WHAT, f"cannot be read ({type(err).__name__}: {err})") from err

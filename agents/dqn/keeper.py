@@ -18,8 +18,6 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-import torch
-from torch import nn
 
 from agents.dqn.checkpoint import (
     CHECKPOINT_FORMAT,
@@ -118,10 +116,6 @@ class DQNKeeper(BaseAgent):
         n_actions = int(context.action_space.n)
         mirror_obs, mirror_act = context_mirrors(context, cfg, n_actions)
         super().setup(context)  # self.context, self.rng = default_rng(context.seed)
-        # A network this small gains nothing from intra-op threads and loses up to 15x to their
-        # contention when another process (a parallel experiment's worker) holds the other core.
-        if torch.get_num_threads() > 1:
-            torch.set_num_threads(1)
         self.obs_dim = int(gym.spaces.flatdim(context.observation_space))
         self.n_actions = n_actions
         # The reflections the equivariant network averages over (None: a plain MLP).
@@ -155,18 +149,22 @@ class DQNKeeper(BaseAgent):
         if self.learner is None:
             raise RuntimeError("DQN keeper: setup() was not called")
 
-    # The learner's parts, for inspection (None before setup).
+    # The learner's parts, for inspection (None before setup).  The torch views import torch
+    # on first use; the keeper itself never does (but with backend="torch").
 
     @property
-    def q_network(self) -> nn.Sequential | None:
+    def q_network(self) -> Any:
+        """The online network as a torch ``nn.Sequential`` sharing its parameters."""
         return None if self.learner is None else self.learner.q_network
 
     @property
-    def target_network(self) -> nn.Sequential | None:
+    def target_network(self) -> Any:
+        """The target network as a torch ``nn.Sequential`` sharing its parameters."""
         return None if self.learner is None else self.learner.target_network
 
     @property
-    def optimizer(self) -> torch.optim.Optimizer | None:
+    def optimizer(self) -> Any:
+        """The optimiser (:mod:`agents.dqn.optimizers`'s, or torch's with backend="torch")."""
         return None if self.learner is None else self.learner.optimizer
 
     @property
@@ -306,8 +304,8 @@ class DQNKeeper(BaseAgent):
             "config": self.config.to_dict(),
             "obs_dim": self.obs_dim,
             "n_actions": self.n_actions,
-            "q_network": learner.q_network.state_dict(),
-            "target_network": learner.target_network.state_dict(),
+            "q_network": learner.online.state_dict(),
+            "target_network": learner.target.state_dict(),
             "rng": self.rng.bit_generator.state,
             "steps": self.steps,
             "trials": self.trials,
@@ -322,7 +320,7 @@ class DQNKeeper(BaseAgent):
         self-contained file (the replay inline)."""
         self._require_setup()
         write_checkpoint(path, {**self._checkpoint_dict(None),
-                                "optimizer": self.learner.optimizer.state_dict(),
+                                "optimizer": self.learner.optimizer_state(),
                                 "replay": self.replay.state_dict()})
 
     def save_incremental(self, path: str | Path) -> dict[str, str]:
@@ -336,7 +334,7 @@ class DQNKeeper(BaseAgent):
         path.parent.mkdir(parents=True, exist_ok=True)
         replay = self._segments.write(self.replay, path)
         write_checkpoint(path, {**self._checkpoint_dict("segmented"),
-                                "optimizer": self.learner.optimizer.state_dict(),
+                                "optimizer": self.learner.optimizer_state(),
                                 "replay": replay})
         return self._segments.files()
 

@@ -13,66 +13,82 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import torch
-from torch import nn
 
-from agents.dqn.backends import make_backend
+from agents.dqn.backends import make_backend, torch_side
 from agents.dqn.config import DQNConfig
 from agents.dqn.margin import LargeMargin
-from agents.dqn.network import FlatMLP, build_networks
-from agents.dqn.optimizers import make_torch_optimizer
+from agents.dqn.network import FlatMLP, build_flat_networks, parameter_shapes
 from agents.dqn.replay import ReplayBuffer
 from agents.dqn.symmetry import Reflection, q_numpy
 
 
 class Learner:
-    """The online and target Q-networks (torch modules whose parameters live in the flat numpy
-    vectors ``online.theta`` and ``target.theta``), the torch optimiser (whose state holds the
-    numpy optimiser's too, for checkpoints) and the backend that steps them."""
+    """The online and target Q-networks (flat numpy vectors ``online.theta`` and
+    ``target.theta``) and the backend that steps the online one with its optimiser."""
 
-    def __init__(self, config: DQNConfig, q_network: nn.Sequential,
-                 target_network: nn.Sequential, optimizer: torch.optim.Optimizer,
-                 reflection: Reflection | None) -> None:
+    def __init__(self, config: DQNConfig, online: FlatMLP, target: FlatMLP,
+                 optimizer_state: dict[str, Any] | None, reflection: Reflection | None) -> None:
         self.config, self.reflection = config, reflection
-        self.q_network, self.target_network, self.optimizer = q_network, target_network, optimizer
-        # the parameters move into flat numpy vectors that the modules then share
-        self.online, self.target = FlatMLP(q_network), FlatMLP(target_network)
-        self.backend = make_backend(config, q_network, self.online, optimizer, reflection)
+        self.online, self.target = online, target
+        self.backend = make_backend(config, online, optimizer_state, reflection)
+        self._views: dict[str, Any] = {}
 
     @classmethod
     def fresh(cls, config: DQNConfig, obs_dim: int, n_actions: int, seed: int,
               reflection: Reflection | None) -> Learner:
         """New networks initialised from ``seed``, the target a copy of the online one."""
-        q_network, target_network = build_networks(obs_dim, config.hidden, n_actions,
-                                                   config.init, seed)
-        optimizer = make_torch_optimizer(config.optimizer, q_network, config.lr)
-        return cls(config, q_network, target_network, optimizer, reflection)
+        online, target = build_flat_networks(obs_dim, config.hidden, n_actions, config.init, seed)
+        return cls(config, online, target, None, reflection)
 
     @classmethod
     def restored(cls, config: DQNConfig, obs_dim: int, n_actions: int,
                  reflection: Reflection | None, state: dict[str, Any]) -> Learner:
         """Networks and optimiser from a checkpoint's state dicts (``q_network``,
         ``target_network``, ``optimizer`` if it has one), with this config's learning rate."""
-        q_network, target_network = build_networks(obs_dim, config.hidden, n_actions,
-                                                   config.init, 0)
-        q_network.load_state_dict(state["q_network"])
-        target_network.load_state_dict(state["target_network"])
-        optimizer = make_torch_optimizer(config.optimizer, q_network, config.lr)
-        if "optimizer" in state:      # a weights-only checkpoint has none: a fresh one
-            optimizer.load_state_dict(state["optimizer"])
-        for group in optimizer.param_groups:
-            group["lr"] = config.lr  # the keeper's own lr: a run may resume with a new one
-        return cls(config, q_network, target_network, optimizer, reflection)
+        shapes = parameter_shapes(obs_dim, config.hidden, n_actions)
+        online, target = (FlatMLP([np.zeros(s, np.float32) for s in shapes]) for _ in range(2))
+        online.load_state_dict(state["q_network"])
+        target.load_state_dict(state["target_network"])
+        # a weights-only checkpoint has no optimiser: a fresh one
+        return cls(config, online, target, state.get("optimizer"), reflection)
 
     def __getstate__(self) -> dict[str, Any]:
-        # a pickled copy holds separate copies of the modules' tensors and the flat vectors:
-        # keep the modules and optimiser only, and share them again on unpickling
-        return {"config": self.config, "q_network": self.q_network,
-                "target_network": self.target_network, "optimizer": self.optimizer,
-                "reflection": self.reflection}
+        # the networks pickle as their parameters; the backend is built again from them
+        return {"config": self.config, "online": self.online, "target": self.target,
+                "optimizer_state": self.optimizer_state(), "reflection": self.reflection}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__init__(**state)
+
+    def optimizer_state(self) -> dict[str, Any]:
+        """The optimiser's state dict (torch's layout, arrays for tensors), for checkpoints."""
+        return self.backend.state_dict()
+
+    @property
+    def optimizer(self) -> Any:
+        """The optimiser: the numpy one (:mod:`agents.dqn.optimizers`), or torch's."""
+        return self.backend.optimizer
+
+    def _view(self, which: str) -> Any:
+        """A torch ``nn.Sequential`` sharing a network's vector (torch imported now)."""
+        if which not in self._views:
+            network = getattr(self.backend, "network", None) if which == "online" else None
+            if network is None:
+                network = torch_side().sequential_view(getattr(self, which))
+                if which == "target":
+                    network.requires_grad_(False)
+            self._views[which] = network
+        return self._views[which]
+
+    @property
+    def q_network(self) -> Any:
+        """The online network as a torch ``nn.Sequential`` sharing its parameters."""
+        return self._view("online")
+
+    @property
+    def target_network(self) -> Any:
+        """The target network as a torch ``nn.Sequential`` sharing its parameters."""
+        return self._view("target")
 
     @property
     def weights(self) -> list[tuple[np.ndarray, np.ndarray]]:

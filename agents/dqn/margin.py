@@ -8,7 +8,8 @@ on the action that attains the max and -1 on the demonstrator's (the two cancel 
 the same action).  The TD loss alone would only fit the values of the demonstrated actions and
 leave the others at whatever the initial network says, so the greedy policy need not be the
 demonstrator's; the margin ranks them.  Averaged over the batch, times ``weight`` (DQfD's
-lambda_2).  Both backends add it to the TD loss of the same batch (:mod:`agents.dqn.backends`).
+lambda_2).  Both backends add it to the TD loss of the same batch (:mod:`agents.dqn.backends`;
+torch's form is :func:`agents.dqn.torch_view.margin_torch`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import torch
 
 
 @dataclass(frozen=True)
@@ -49,10 +49,3 @@ class LargeMargin:
         grad[rows, best] = scale
         grad[rows, actions] -= scale
         return float(self.weight * per_sample.mean()), grad
-
-    def torch(self, q: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
-        """The same loss in torch (differentiable in ``q``)."""
-        index = actions.unsqueeze(1)
-        margins = torch.full_like(q, self.margin).scatter_(1, index, 0.0)
-        per_sample = (q + margins).max(dim=1).values - q.gather(1, index).squeeze(1)
-        return self.weight * per_sample.mean()

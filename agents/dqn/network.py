@@ -1,72 +1,90 @@
-"""The Q-network: an MLP, its torch forward, its numpy forward, and its parameters in one vector.
+"""The Q-network: an MLP's parameters in one vector, their initialisation and the numpy forward.
 
-The network is ``nn.Sequential(Linear, ReLU, ..., Linear)``, one Q-value per action
-(:func:`build_q_network`); the target network starts as its copy (:func:`build_networks`).
+The network is ``Linear, ReLU, ..., Linear``, one Q-value per action, its parameters laid out as
+torch's ``nn.Sequential`` of those modules lays them out (W0, b0, W1, b1, ...; each W (out, in);
+named ``0.weight``, ``0.bias``, ``2.weight``, ...), so checkpoints read the same either way.
 
 At the thesis's sizes (two hidden layers of 10 units, batches of 16) a torch call is nearly all
 per-call overhead: some 25 dispatches, autograd's graph and the optimiser's bookkeeping cost about
-0.4 ms an update, against a few microseconds of arithmetic.  So the torch modules stay the model
-of record but the arithmetic runs in numpy: :class:`FlatMLP` moves a network's parameters into
-one float32 vector and points every ``nn.Parameter`` at a view of it (``param.data =
-torch.from_numpy(view)``), so numpy and torch read and write the same memory: a torch forward,
-``state_dict()`` and a checkpoint see what numpy computed, and a torch optimiser's in-place step
-is seen by numpy.  :func:`numpy_forward` is the one numpy forward pass, :func:`mlp_forward` the
-torch one without the modules' call overhead.
+0.4 ms an update, against a few microseconds of arithmetic, and importing torch costs two seconds
+of CPU.  So the parameters live in numpy: :class:`FlatMLP` holds them in one float32 vector,
+:func:`init_parameters` draws them as torch's ``nn.Linear`` does (bit for bit, from the same
+seed, without torch), and :func:`numpy_forward` is the one forward pass.  The torch side (a
+``nn.Sequential`` whose parameters are views of the vector, for ``backend="torch"`` and for
+inspection) is :mod:`agents.dqn.torch_view`, imported only when asked for.
 """
 
 from __future__ import annotations
 
-import copy
+import math
 
 import numpy as np
-import torch
-import torch.nn.functional as F
-from torch import nn
+
+# torch's CPU generator is a 32-bit Mersenne Twister seeded from the seed's low 32 bits, and
+# ``uniform_(lo, hi)`` on float32 maps each 32-bit draw's low 24 bits to [0, 1) in double,
+# scales it by ``hi - lo`` and shifts it by ``lo`` (both float32) before storing it as float32.
+_UNIFORM_BITS = 24
 
 
-def build_q_network(obs_dim: int, hidden: tuple[int, ...], n_actions: int,
-                    init: str = "torch") -> nn.Sequential:
-    """An MLP: ReLU after every hidden layer, a linear output with one Q-value per action.
+class TorchLikeGenerator:
+    """The draws of ``torch.manual_seed(seed)`` followed by float32 ``uniform_`` calls."""
 
-    ``init="torch"`` keeps torch's default initialisation; ``"glorot"`` is Keras's Dense
-    default (Glorot-uniform weights, zero biases), which the thesis's published code used.
+    def __init__(self, seed: int) -> None:
+        # numpy's legacy seeding is the Twister's own init_genrand, as torch's is
+        self._bits = np.random.RandomState(seed & 0xFFFFFFFF)._bit_generator
+
+    def uniform(self, shape: tuple[int, ...], low: float, high: float) -> np.ndarray:
+        """A float32 array of ``shape`` as ``torch.empty(shape).uniform_(low, high)``."""
+        lo, hi = np.float32(low), np.float32(high)
+        raw = self._bits.random_raw(math.prod(shape)) & ((1 << _UNIFORM_BITS) - 1)
+        unit = raw.astype(np.float64) * (1.0 / (1 << _UNIFORM_BITS))
+        return (unit * np.float64(hi - lo) + np.float64(lo)).astype(np.float32).reshape(shape)
+
+
+def layer_sizes(obs_dim: int, hidden: tuple[int, ...], n_actions: int) -> list[tuple[int, int]]:
+    """Every linear layer's (in, out)."""
+    sizes = (obs_dim, *hidden, n_actions)
+    return list(zip(sizes[:-1], sizes[1:], strict=True))
+
+
+def parameter_shapes(obs_dim: int, hidden: tuple[int, ...],
+                     n_actions: int) -> list[tuple[int, ...]]:
+    """W0, b0, W1, b1, ...'s shapes, each W (out, in) as torch lays it out."""
+    return [s for fan_in, fan_out in layer_sizes(obs_dim, hidden, n_actions)
+            for s in ((fan_out, fan_in), (fan_out,))]
+
+
+def parameter_names(n_layers: int) -> list[str]:
+    """The parameters' names in a ``nn.Sequential`` of Linear and ReLU modules."""
+    return [f"{2 * i}.{kind}" for i in range(n_layers) for kind in ("weight", "bias")]
+
+
+def init_parameters(obs_dim: int, hidden: tuple[int, ...], n_actions: int, init: str,
+                    seed: int) -> list[np.ndarray]:
+    """W0, b0, W1, b1, ... initialised from ``seed`` as torch initialises them.
+
+    ``init="torch"`` is ``nn.Linear``'s default (Kaiming-uniform with ``a = sqrt(5)`` weights,
+    biases uniform in +-1/sqrt(fan_in)); ``"glorot"`` is Keras's Dense default (Glorot-uniform
+    weights, zero biases), which the thesis's published code used, drawn after every layer's
+    default as ``nn.init.xavier_uniform_`` redrawing them would be.  The floats are torch's
+    (``tests/test_dqn_network.py`` compares them with torch's for many seeds and sizes).
     """
-    layers: list[nn.Module] = []
-    width = obs_dim
-    for h in hidden:
-        layers += [nn.Linear(width, h), nn.ReLU()]
-        width = h
-    layers.append(nn.Linear(width, n_actions))
+    gen = TorchLikeGenerator(seed)
+    params: list[np.ndarray] = []
+    for fan_in, fan_out in layer_sizes(obs_dim, hidden, n_actions):
+        # torch.nn.init.kaiming_uniform_(weight, a=math.sqrt(5)), in its own arithmetic
+        gain = math.sqrt(2.0 / (1 + math.sqrt(5) ** 2))
+        bound = math.sqrt(3.0) * (gain / math.sqrt(fan_in))
+        params.append(gen.uniform((fan_out, fan_in), -bound, bound))
+        bias_bound = 1 / math.sqrt(fan_in) if fan_in > 0 else 0
+        params.append(gen.uniform((fan_out,), -bias_bound, bias_bound))
     if init == "glorot":
-        for layer in layers:
-            if isinstance(layer, nn.Linear):
-                nn.init.xavier_uniform_(layer.weight)
-                nn.init.zeros_(layer.bias)
-    return nn.Sequential(*layers)
-
-
-def build_networks(obs_dim: int, hidden: tuple[int, ...], n_actions: int, init: str,
-                   seed: int) -> tuple[nn.Sequential, nn.Sequential]:
-    """The Q-network, initialised from ``seed``, and the target network, its copy (thesis 3.4).
-
-    The seeded initialisation leaves torch's global random generator as it found it.
-    """
-    with torch.random.fork_rng(devices=[]):
-        torch.manual_seed(seed)
-        q_network = build_q_network(obs_dim, hidden, n_actions, init)
-    target_network = copy.deepcopy(q_network)
-    target_network.requires_grad_(False)
-    return q_network, target_network
-
-
-def mlp_forward(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
-    """The network's forward from its parameter list (W0, b0, W1, b1, ...): the same arithmetic
-    as calling the nn.Sequential, without its per-module call overhead (an update calls it three
-    times, and at the thesis's batch of 16 that overhead is most of an update's cost)."""
-    n = len(params)
-    for i in range(0, n - 2, 2):
-        x = F.relu(F.linear(x, params[i], params[i + 1]))
-    return F.linear(x, params[n - 2], params[n - 1])
+        for i in range(0, len(params), 2):
+            fan_out, fan_in = params[i].shape
+            bound = math.sqrt(3.0) * (1.0 * math.sqrt(2.0 / float(fan_in + fan_out)))
+            params[i] = gen.uniform((fan_out, fan_in), -bound, bound)
+            params[i + 1] = np.zeros(fan_out, np.float32)
+    return params
 
 
 def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray,
@@ -89,39 +107,67 @@ def numpy_forward(weights: list[tuple[np.ndarray, np.ndarray]], x: np.ndarray,
 
 
 class FlatMLP:
-    """The linear layers of an ``nn.Sequential`` of Linear and ReLU modules, in one vector.
+    """An MLP's linear layers in one vector.
 
-    ``theta`` holds W0, b0, W1, b1, ... in ``network.parameters()`` order, each W as torch lays
-    it out, (out, in); ``grad`` has the same layout.
+    ``theta`` holds W0, b0, W1, b1, ... (:func:`parameter_shapes`' order and layout); ``grad``
+    has the same layout; ``params`` are the parameters as views of ``theta``, ``weights`` the
+    (W.T, b) pairs of :func:`numpy_forward`, views too.
     """
 
-    def __init__(self, network: nn.Sequential) -> None:
-        linears = [m for m in network if isinstance(m, nn.Linear)]
-        params = [p for m in linears for p in (m.weight, m.bias)]
-        if len(params) != len(list(network.parameters())):
-            raise ValueError("FlatMLP takes a network of Linear and parameter-free layers only")
-        self.params: list[nn.Parameter] = params
-        self.theta = np.empty(sum(p.numel() for p in params), np.float32)
+    def __init__(self, params: list[np.ndarray]) -> None:
+        if len(params) % 2 or any(p.ndim != 2 - i % 2 for i, p in enumerate(params)):
+            raise ValueError("FlatMLP takes W0, b0, W1, b1, ...: weights 2-d, biases 1-d")
+        self.shapes = [tuple(p.shape) for p in params]
+        self.theta = np.empty(sum(math.prod(s) for s in self.shapes), np.float32)
         self.grad = np.zeros_like(self.theta)
         self.slices: list[slice] = []
         offset = 0
-        for p in params:
-            s = slice(offset, offset + p.numel())
-            offset = s.stop
-            view = self.theta[s].reshape(tuple(p.shape))
-            view[...] = p.detach().cpu().numpy()
-            p.data = torch.from_numpy(view)      # the parameter now lives in theta
-            self.slices.append(s)
-        self.layers = [(self.view(self.theta, 2 * i), self.view(self.theta, 2 * i + 1))
-                       for i in range(len(linears))]
+        for shape in self.shapes:
+            self.slices.append(slice(offset, offset + math.prod(shape)))
+            offset += math.prod(shape)
+        self.params = [self.view(self.theta, i) for i in range(len(params))]
+        for view, p in zip(self.params, params, strict=True):
+            view[...] = p
+        n = len(params) // 2
+        self.layers = [(self.params[2 * i], self.params[2 * i + 1]) for i in range(n)]
         self.grad_layers = [(self.view(self.grad, 2 * i), self.view(self.grad, 2 * i + 1))
-                            for i in range(len(linears))]
+                            for i in range(n)]
         # (W.T, b) per layer: the (in, out) layout of numpy_forward, still views of theta
         self.weights = [(w.T, b) for w, b in self.layers]
+        self.names = parameter_names(n)
+
+    def __getstate__(self) -> dict[str, object]:
+        # the views would be pickled as copies of their own: keep the vector, view it again
+        return {"params": [p.copy() for p in self.params]}
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__init__(state["params"])
+
+    def copy(self) -> FlatMLP:
+        """Another network with the same parameters, in a vector of its own."""
+        return FlatMLP(self.params)
 
     def view(self, flat: np.ndarray, i: int) -> np.ndarray:
         """Parameter ``i``'s part of a vector laid out like ``theta``, in the parameter's shape."""
-        return flat[self.slices[i]].reshape(tuple(self.params[i].shape))
+        return flat[self.slices[i]].reshape(self.shapes[i])
+
+    def state_dict(self) -> dict[str, np.ndarray]:
+        """The parameters by their ``nn.Sequential`` names (copies)."""
+        return {name: p.copy() for name, p in zip(self.names, self.params, strict=True)}
+
+    def load_state_dict(self, state: dict[str, np.ndarray]) -> None:
+        """Parameters from :meth:`state_dict` (or a torch ``nn.Sequential``'s, as arrays);
+        ``ValueError`` naming the first that is missing, extra or of another shape.  Nothing
+        changes on error."""
+        if sorted(state) != sorted(self.names):
+            raise ValueError(f"the network's parameters are {self.names}, the state holds "
+                             f"{sorted(state)}")
+        arrays = [np.asarray(state[name]) for name in self.names]
+        for name, shape, a in zip(self.names, self.shapes, arrays, strict=True):
+            if a.shape != shape:
+                raise ValueError(f"parameter {name} has shape {a.shape}, expected {shape}")
+        for view, a in zip(self.params, arrays, strict=True):
+            view[...] = a
 
     def forward(self, x: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
         """The output of a batch and every layer's input (for :meth:`backward`)."""
@@ -140,3 +186,10 @@ class FlatMLP:
                 g = g @ self.layers[k][0]
                 g *= x > 0.0            # ReLU: x is the layer's input, the previous ReLU's output
         return self.grad
+
+
+def build_flat_networks(obs_dim: int, hidden: tuple[int, ...], n_actions: int, init: str,
+                        seed: int) -> tuple[FlatMLP, FlatMLP]:
+    """The Q-network, initialised from ``seed``, and the target network, its copy (thesis 3.4)."""
+    online = FlatMLP(init_parameters(obs_dim, hidden, n_actions, init, seed))
+    return online, online.copy()

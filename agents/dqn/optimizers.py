@@ -1,61 +1,28 @@
-"""The optimisers: torch's, and the same arithmetic in numpy on a :class:`FlatMLP`'s vectors.
+"""The optimisers: torch's Adam, RMSprop and SGD (with torch's defaults), in numpy, on a
+:class:`FlatMLP`'s vectors.
 
-The numpy optimisers do the arithmetic of torch's Adam, RMSprop and SGD (with torch's defaults)
-and keep their state in the torch optimiser's own ``state``, as views of flat numpy buffers, so a
-checkpoint is the same whichever side did the updates.  ``tests/test_dqn.py`` checks numpy
-updates against torch's autograd and optimisers, step by step.
+Each keeps its state in flat numpy buffers and gives it as torch's ``Optimizer.state_dict()``
+lays it out (``state`` by parameter index: ``step`` and the moments; ``param_groups``), with
+arrays for tensors, so a checkpoint is the same whichever backend did the updates and one
+written by torch's optimiser loads here.  ``tests/test_dqn.py`` checks numpy updates against
+torch's autograd and optimisers, step by step.
 """
 
 from __future__ import annotations
 
-import sys
+from typing import Any
 
 import numpy as np
-import torch
-from torch import nn
 
+from agents.dqn.denormals import flush_denormals
 from agents.dqn.network import FlatMLP
 
-# Subnormal floats: when ReLU units die (the thesis's lr 0.1 kills most of a 10-unit layer),
-# their gradients are exactly zero and Adam's moment estimates decay geometrically into the
-# subnormal range, where x86 arithmetic is ~100x slower (an update took 30 ms instead of 0.3).
-# Flushing them to zero (the CPU's flag: numpy's arithmetic too) changes no result that
-# matters and keeps the cost flat.
-torch.set_flush_denormal(True)
+flush_denormals()   # why: agents.dqn.denormals
 
-
-def skip_dynamo_import() -> None:
-    """Let torch.optim.Optimizer's bookkeeping run without importing ``torch._dynamo``.
-
-    ``__init__`` (through ``add_param_group``), ``state_dict``, ``load_state_dict`` and
-    ``zero_grad`` are wrapped in ``torch._disable_dynamo``, whose first call imports
-    ``torch._dynamo`` (about 2 s of CPU, the same again as torch itself) only to mark them as
-    not to be compiled, and caches the marked function on the wrapped one as
-    ``__dynamo_disable``.  Nothing here compiles, so while dynamo is not loaded the cache is
-    filled with the function itself: a call runs it as it is.  If dynamo is loaded already
-    (someone compiles), the wrappers are left to torch; if it is loaded later, these four
-    methods are traced like any Python code (at worst a graph break), never wrong.
-    """
-    if "torch._dynamo" in sys.modules:
-        return
-    probe = torch._disable_dynamo(lambda: None)
-    for method in vars(torch.optim.Optimizer).values():
-        fn = getattr(method, "__wrapped__", None)
-        if getattr(method, "__code__", None) is probe.__code__ and fn is not None:
-            if getattr(fn, "__dynamo_disable", None) is None:
-                setattr(fn, "__dynamo_disable", fn)
-
-
-def make_torch_optimizer(name: str, network: nn.Module, lr: float) -> torch.optim.Optimizer:
-    """The torch optimiser ``name`` (one of config.OPTIMIZERS) with torch's defaults but ``lr``."""
-    # fused/foreach: the same arithmetic in fewer kernel calls (Adam 150 -> 50 us a step).
-    skip_dynamo_import()
-    params = network.parameters()
-    if name == "adam":
-        return torch.optim.Adam(params, lr=lr, fused=True)
-    if name == "rmsprop":
-        return torch.optim.RMSprop(params, lr=lr, foreach=True)
-    return torch.optim.SGD(params, lr=lr)
+# torch's defaults
+ADAM_BETAS = (0.9, 0.999)
+RMSPROP_ALPHA = 0.99
+EPS = 1e-8
 
 
 def clip_grad_norm(grad: np.ndarray, max_norm: float) -> None:
@@ -64,75 +31,97 @@ def clip_grad_norm(grad: np.ndarray, max_norm: float) -> None:
     grad *= np.float32(min(max_norm / (norm + 1e-6), 1.0))
 
 
-class _FlatOptimizer:
-    """Base: binds per-parameter state arrays into a torch optimiser's ``state``."""
+class FlatOptimizer:
+    """Base: per-parameter state in flat buffers (``names``) and a step count per parameter
+    (torch keeps one ``step`` per parameter; they are always equal here)."""
 
-    def __init__(self, net: FlatMLP, torch_optimizer: torch.optim.Optimizer,
-                 names: tuple[str, ...]) -> None:
-        self.net, self.torch_optimizer = net, torch_optimizer
-        self.group = torch_optimizer.param_groups[0]
-        n = len(net.params)
-        self.buffers = {name: np.zeros_like(net.theta) for name in names}
-        self.steps = np.zeros(n, np.float32)  # torch keeps one step tensor per parameter
-        for i, p in enumerate(net.params):
-            state = torch_optimizer.state.get(p)
-            if state:  # a loaded checkpoint's state: copy it into the flat buffers
-                self.steps[i] = float(state["step"])
-                for name, flat in self.buffers.items():
-                    net.view(flat, i)[...] = state[name].detach().cpu().numpy()
-            torch_optimizer.state[p] = {
-                "step": torch.from_numpy(self.steps[i:i + 1].reshape(())),
-                **{name: torch.from_numpy(net.view(flat, i))
-                   for name, flat in self.buffers.items()},
-            }
+    names: tuple[str, ...] = ()
+    hyper: dict[str, Any] = {}
+
+    def __init__(self, net: FlatMLP, lr: float) -> None:
+        self.net, self.lr = net, lr
+        self.buffers = {name: np.zeros_like(net.theta) for name in self.names}
+        self.steps = np.zeros(len(net.params), np.float32)
+
+    def state_dict(self) -> dict[str, Any]:
+        """The state as torch's optimiser's ``state_dict()`` holds it, arrays for tensors
+        (copies).  Before the first step, like torch's, it holds no per-parameter state."""
+        state: dict[int, dict[str, np.ndarray]] = {}
+        if self.names and self.steps.any():
+            for i in range(len(self.net.params)):
+                state[i] = {"step": np.array(self.steps[i], np.float32),
+                            **{name: self.net.view(flat, i).copy()
+                               for name, flat in self.buffers.items()}}
+        return {"state": state, "param_groups": [
+            {"lr": self.lr, **self.hyper, "params": list(range(len(self.net.params)))}]}
+
+    def load_state_dict(self, saved: dict[str, Any]) -> None:
+        """Restore :meth:`state_dict` (or a torch optimiser's of the same kind, as arrays);
+        ``ValueError`` if it does not fit.  The learning rate stays this optimiser's own."""
+        state = saved["state"]
+        if not state:
+            return
+        n = len(self.net.params)
+        if sorted(state) != list(range(n)):
+            raise ValueError(f"the optimiser's state is for parameters {sorted(state)}, "
+                             f"this network has {n}")
+        for i in range(n):
+            entry = state[i]
+            missing = [k for k in ("step", *self.names) if k not in entry]
+            if missing:
+                raise ValueError(f"the optimiser's state of parameter {i} lacks {missing}")
+            for name in self.names:
+                if np.shape(entry[name]) != self.net.shapes[i]:
+                    raise ValueError(f"the optimiser's {name} of parameter {i} has shape "
+                                     f"{np.shape(entry[name])}, expected {self.net.shapes[i]}")
+        for i in range(n):
+            self.steps[i] = float(state[i]["step"])
+            for name, flat in self.buffers.items():
+                self.net.view(flat, i)[...] = state[i][name]
 
 
-class Adam(_FlatOptimizer):
+class Adam(FlatOptimizer):
     """torch.optim.Adam's arithmetic (no weight decay, no amsgrad)."""
 
-    def __init__(self, net: FlatMLP, torch_optimizer: torch.optim.Optimizer) -> None:
-        super().__init__(net, torch_optimizer, ("exp_avg", "exp_avg_sq"))
+    names = ("exp_avg", "exp_avg_sq")
+    hyper = {"betas": ADAM_BETAS, "eps": EPS}
 
     def step(self) -> None:
-        g, group = self.net.grad, self.group
-        beta1, beta2 = group["betas"]
+        g = self.net.grad
+        beta1, beta2 = ADAM_BETAS
         m, v = self.buffers["exp_avg"], self.buffers["exp_avg_sq"]
         self.steps += 1.0
         t = float(self.steps[0])
         m += np.float32(1.0 - beta1) * (g - m)           # exp_avg.lerp_(grad, 1 - beta1)
         v *= np.float32(beta2)
         v += np.float32(1.0 - beta2) * g * g
-        step_size = group["lr"] / (1.0 - beta1 ** t)
+        step_size = self.lr / (1.0 - beta1 ** t)
         denom = np.sqrt(v)
         denom /= np.float32((1.0 - beta2 ** t) ** 0.5)
-        denom += np.float32(group["eps"])
+        denom += np.float32(EPS)
         self.net.theta -= np.float32(step_size) * m / denom
 
 
-class RMSprop(_FlatOptimizer):
+class RMSprop(FlatOptimizer):
     """torch.optim.RMSprop's arithmetic (no momentum, not centred, no weight decay)."""
 
-    def __init__(self, net: FlatMLP, torch_optimizer: torch.optim.Optimizer) -> None:
-        super().__init__(net, torch_optimizer, ("square_avg",))
+    names = ("square_avg",)
+    hyper = {"alpha": RMSPROP_ALPHA, "eps": EPS}
 
     def step(self) -> None:
-        g, group = self.net.grad, self.group
-        alpha = group["alpha"]
+        g = self.net.grad
         sq = self.buffers["square_avg"]
         self.steps += 1.0
-        sq *= np.float32(alpha)
-        sq += np.float32(1.0 - alpha) * g * g
-        self.net.theta -= np.float32(group["lr"]) * g / (np.sqrt(sq) + np.float32(group["eps"]))
+        sq *= np.float32(RMSPROP_ALPHA)
+        sq += np.float32(1.0 - RMSPROP_ALPHA) * g * g
+        self.net.theta -= np.float32(self.lr) * g / (np.sqrt(sq) + np.float32(EPS))
 
 
-class SGD:
+class SGD(FlatOptimizer):
     """torch.optim.SGD's arithmetic (no momentum): no state."""
 
-    def __init__(self, net: FlatMLP, torch_optimizer: torch.optim.Optimizer) -> None:
-        self.net, self.group = net, torch_optimizer.param_groups[0]
-
     def step(self) -> None:
-        self.net.theta -= np.float32(self.group["lr"]) * self.net.grad
+        self.net.theta -= np.float32(self.lr) * self.net.grad
 
 
-NUMPY_OPTIMIZERS = {"adam": Adam, "rmsprop": RMSprop, "sgd": SGD}
+NUMPY_OPTIMIZERS: dict[str, type[FlatOptimizer]] = {"adam": Adam, "rmsprop": RMSprop, "sgd": SGD}

@@ -17,7 +17,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-import torch
+
+from agents.dqn.container import as_array
 
 _FIELDS = ("obs", "actions", "rewards", "next_obs", "terminated", "discounts")
 
@@ -187,9 +188,9 @@ class ReplayBuffer:
     # ------------------------------------------------------------------ checkpoints
 
     def state_dict(self) -> dict[str, Any]:
-        """The filled part and position, as tensors and python primitives (torch.save-safe).
+        """The filled part and position, as numpy arrays and python primitives.
 
-        Like a torch ``state_dict`` the tensors share memory with the buffer: save or copy
+        Like a torch ``state_dict`` the arrays share memory with the buffer: save or copy
         them before adding more.
         """
         n = self.size
@@ -202,16 +203,15 @@ class ReplayBuffer:
             "size": n,
         }
         for name in _FIELDS:
-            # A view, not a copy (a full 500k buffer is 100 MB); torch.save writes just n rows.
-            state[name] = torch.from_numpy(getattr(self, name)[:n])
+            # A view, not a copy (a full 500k buffer is 100 MB): a checkpoint writes just n rows.
+            state[name] = getattr(self, name)[:n]
         k = len(self._pending)
-        state["pending_obs"] = torch.from_numpy(
-            np.stack([p[0] for p in self._pending]) if k else np.zeros((0, self.obs_dim), "f4")
-        )
+        state["pending_obs"] = (np.stack([p[0] for p in self._pending]) if k
+                                else np.zeros((0, self.obs_dim), "f4"))
         state["pending_actions"] = [p[1] for p in self._pending]
         state["pending_rewards"] = [p[2] for p in self._pending]
         last = self._last_next_obs
-        state["last_next_obs"] = None if last is None else torch.from_numpy(last.copy())
+        state["last_next_obs"] = None if last is None else last.copy()
         return state
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -227,12 +227,12 @@ class ReplayBuffer:
         n, pos = int(state["size"]), int(state["pos"])
         if not (0 <= n <= self.capacity and 0 <= pos < self.capacity):
             raise ValueError(f"replay size {n} / position {pos} out of range")
-        arrays = {name: state[name].numpy() for name in _FIELDS}
+        arrays = {name: as_array(state[name]) for name in _FIELDS}
         for name, arr in arrays.items():
             want = getattr(self, name)
             if arr.shape != (n, *want.shape[1:]) or arr.dtype != want.dtype:
                 raise ValueError(f"replay field {name} has shape {arr.shape} / {arr.dtype}")
-        pending_obs = state["pending_obs"].numpy()
+        pending_obs = as_array(state["pending_obs"])
         acts, rews = state["pending_actions"], state["pending_rewards"]
         if not (len(pending_obs) == len(acts) == len(rews) < self.n_step):
             raise ValueError("replay pending steps are inconsistent")
@@ -246,4 +246,4 @@ class ReplayBuffer:
             (pending_obs[i].copy(), int(acts[i]), float(rews[i])) for i in range(len(acts))
         ]
         last = state["last_next_obs"]
-        self._last_next_obs = None if last is None else last.numpy().copy()
+        self._last_next_obs = None if last is None else as_array(last).copy()

@@ -21,14 +21,13 @@ new one has a name of its own).
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
+from agents.dqn.container import as_array, from_bytes, to_bytes
 from agents.dqn.replay import ReplayBuffer
 from penaltyzoo.core.files import atomic_write_bytes, sha256_bytes
 
@@ -117,11 +116,8 @@ def _slots(replay: ReplayBuffer, start: int, end: int) -> np.ndarray:
 
 def _segment_bytes(replay: ReplayBuffer, start: int, end: int) -> bytes:
     slots = _slots(replay, start, end)
-    rows = {field: torch.from_numpy(getattr(replay, field)[slots])
-            for field in replay.ROW_FIELDS}
-    buffer = io.BytesIO()
-    torch.save({"format": SEGMENT_FORMAT, "start": start, "end": end, "rows": rows}, buffer)
-    return buffer.getvalue()
+    rows = {field: getattr(replay, field)[slots] for field in replay.ROW_FIELDS}
+    return to_bytes({"format": SEGMENT_FORMAT, "start": start, "end": end, "rows": rows})
 
 
 # --------------------------------------------------------------------------- reading
@@ -144,10 +140,10 @@ def read_segment(path: Path, segment: Segment, fields: tuple[str, ...]) -> dict[
         raise SegmentError(f"{where} is damaged: its SHA-256 {found[:12]}... is not the "
                            f"{segment.sha256[:12]}... its checkpoint recorded when it was written")
     try:
-        payload = torch.load(io.BytesIO(data), weights_only=True, map_location="cpu")
+        payload = from_bytes(data)
         ok = (payload["format"] == SEGMENT_FORMAT and payload["start"] == segment.start
               and payload["end"] == segment.end)
-        rows = {f: payload["rows"][f].numpy() for f in fields}
+        rows = {f: as_array(payload["rows"][f]) for f in fields}
     except Exception as err:
         raise SegmentError(f"{where} cannot be read ({type(err).__name__}: {err})") from err
     if not ok or any(len(r) != segment.end - segment.start for r in rows.values()):
@@ -181,5 +177,5 @@ def replay_state(folder: Path, replay: ReplayBuffer, state: dict[str, Any]) -> d
     if not filled[:size].all():
         raise ValueError(f"the replay segments do not hold all {size} rows of the replay")
     inline = {k: v for k, v in state.items() if k not in ("total", "next_start", "segments")}
-    inline.update({f: torch.from_numpy(a[:size]) for f, a in arrays.items()})
+    inline.update({f: a[:size] for f, a in arrays.items()})
     return inline

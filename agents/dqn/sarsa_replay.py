@@ -18,8 +18,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-import torch
 
+from agents.dqn.container import as_array
 from agents.dqn.replay import ReplayBuffer
 
 NOT_TAKEN = -1          # no action taken (yet) in the transition's next observation
@@ -99,7 +99,7 @@ class SarsaReplay(ReplayBuffer):
     def state_dict(self) -> dict[str, Any]:
         """The DQN replay's state, the next actions and the slots still waiting for one."""
         state = super().state_dict()
-        state["next_actions"] = torch.from_numpy(self.next_actions[:self.size])
+        state["next_actions"] = self.next_actions[:self.size]
         state["awaiting"] = [int(s) for s in self._awaiting]
         return state
 
@@ -109,7 +109,7 @@ class SarsaReplay(ReplayBuffer):
         if "next_actions" not in state or "awaiting" not in state:
             raise ValueError("the replay holds no next actions: a Q-learning (DQN) keeper's "
                              "checkpoint, not a SARSA keeper's")
-        nxt = state["next_actions"].numpy()
+        nxt = as_array(state["next_actions"])
         n = int(state["size"])
         if nxt.shape != (n,) or nxt.dtype != np.int64:
             raise ValueError(f"replay field next_actions has shape {nxt.shape} / {nxt.dtype}")

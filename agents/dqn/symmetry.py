@@ -5,8 +5,9 @@ For the MLP ``f`` the equivariant network is ``Q(s, a) = (f(s)[a] + f(mirror s)[
 so ``Q(mirror s, mirror a) = Q(s, a)`` for every weight: the greedy action of a reflected state
 is the reflected action, and against a symmetric kicker the left and right save rates can differ
 only by chance.  Both halves come from one forward pass of the doubled batch ``[s; mirror s]``.
-:func:`q_numpy` and :func:`q_torch` are Q for either kind of network, plain (no reflection) or
-equivariant, so acting, TD targets and both learning backends compute the same Q.
+:func:`q_numpy` (and :func:`agents.dqn.torch_view.q_torch`) are Q for either kind of network,
+plain (no reflection) or equivariant, so acting, TD targets and both learning backends compute
+the same Q.
 """
 
 from __future__ import annotations
@@ -15,10 +16,9 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-import torch
 
 from agents.dqn.config import DQNConfig
-from agents.dqn.network import mlp_forward, numpy_forward
+from agents.dqn.network import numpy_forward
 from penaltyzoo.envs.observations import SignedPermutation
 from penaltyzoo.play.agent import AgentContext
 
@@ -59,7 +59,6 @@ class Reflection:
                              f"{observation!r}")
         self.matrix = observation.matrix()
         self.actions = np.asarray(actions, np.int64)
-        self.actions_t = torch.from_numpy(self.actions)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         """The reflection of a batch of flat observations."""
@@ -71,13 +70,6 @@ class Reflection:
         out = numpy_forward(weights, np.concatenate((x, self(x))))
         return 0.5 * (out[:n] + out[n:, self.actions])
 
-    def q_torch(self, params: list[torch.Tensor], x: np.ndarray) -> torch.Tensor:
-        """The equivariant Q of a batch, in torch (differentiable in ``params``)."""
-        reflected = torch.from_numpy(np.ascontiguousarray(self(x), dtype=np.float32))
-        both = mlp_forward(params, torch.cat((torch.from_numpy(x), reflected)))
-        n = x.shape[0]
-        return 0.5 * (both[:n] + both[n:][:, self.actions_t])
-
 
 def q_numpy(weights: Weights, x: np.ndarray, reflection: Reflection | None) -> np.ndarray:
     """Q of one observation or a batch: the MLP's, or with a reflection the equivariant one."""
@@ -86,11 +78,3 @@ def q_numpy(weights: Weights, x: np.ndarray, reflection: Reflection | None) -> n
     if x.ndim == 1:
         return reflection.q(weights, x.reshape(1, -1))[0]
     return reflection.q(weights, x)
-
-
-def q_torch(params: list[torch.Tensor], x: np.ndarray,
-            reflection: Reflection | None) -> torch.Tensor:
-    """Q of a batch in torch: the MLP's, or with a reflection the equivariant one."""
-    if reflection is None:
-        return mlp_forward(params, torch.from_numpy(x))
-    return reflection.q_torch(params, x)

@@ -39,13 +39,14 @@ _PR_SET_PDEATHSIG = 1
 
 
 def single_threaded() -> None:
-    """Worker set-up: one torch thread (torch is imported here, in the worker, only if it is
-    installed, so that a pool for scripted players does not pay for it)."""
-    try:
-        import torch
-    except ImportError:  # pragma: no cover - torch is a dependency
-        return
-    torch.set_num_threads(1)
+    """Worker set-up: one torch thread, without importing torch (two seconds of CPU a worker,
+    which a pool of scripted or numpy players never needs): set now if torch is loaded, else
+    through ``OMP_NUM_THREADS``, which torch reads when a player imports it in this worker."""
+    torch = sys.modules.get("torch")
+    if torch is not None:
+        torch.set_num_threads(1)
+    else:
+        os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 def coordinated_worker() -> None:
