@@ -93,6 +93,14 @@ def test_over_seeds_gives_the_mean_and_a_t_interval():
     assert s["high"] - s["mean"] == pytest.approx(4.302653 * 0.1 / np.sqrt(3), rel=1e-5)
 
 
+def test_over_seeds_cuts_the_interval_to_the_values_the_figure_can_take():
+    rows = pd.DataFrame({"config": ["c"] * 2, "meta": ["psro"] * 2, "x": [0.05, 0.6]})
+    open_ended = over_seeds(rows, "x").loc[("c", "psro")]
+    assert open_ended["low"] < 0 and open_ended["high"] > 1     # 2 seeds: a wide t-interval
+    s = over_seeds(rows, "x", (0.0, 1.0)).loc[("c", "psro")]
+    assert (s["low"], s["high"]) == (0.0, 1.0) and s["mean"] == pytest.approx(0.325)
+
+
 def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
     rows = pd.DataFrame({"config": ["c"] * 4, "meta": ["psro", "psro", "pfsp", "pfsp"],
                          "seed": [1, 2, 1, 2], "nash_conv": [0.02, 0.01, 0.2, 0.02],

@@ -103,18 +103,24 @@ class Planner:
 
     def evaluations(self, state: LeagueState, phase: str, first_index: int, ids: MatchIds
                     ) -> list[Task]:
-        """One task per keeper entry with pairs pending: it plays each pending kicker."""
+        """One task per pending pair (a frozen keeper against a frozen kicker, one match).
+
+        One a pair, not one a keeper with all its pending kickers: the workers' share of a
+        generation is then packed in small pieces around the learners' long tasks, where a
+        keeper's 17 matches in one task left a worker idle behind it (a pair's match is the
+        same in either packing: frozen players are reseeded for every match)."""
         by_name = {e.name: e for e in state.entries}
         pending = state.data["pending"]
         tasks, index = [], first_index
-        for keeper in dict.fromkeys(k for k, _ in pending):
-            plans = []
-            for kicker in (c for k, c in pending if k == keeper):
-                plans.append(MatchPlan(index, self.payload(by_name[kicker]),
-                                       derive_seed(self.seed, "eval", keeper, kicker),
-                                       self.cfg.league.eval_trials))
-                ids[index] = (keeper, kicker)
-                index += 1
-            tasks.append(Task(f"{phase}/eval/{keeper}", self.env_kwargs, "keeper",
-                              self.payload(by_name[keeper]), False, tuple(plans)))
+        # keeper by keeper, in the order they first appear (the match numbering of records)
+        pairs = [(k, c) for keeper in dict.fromkeys(k for k, _ in pending)
+                 for k, c in pending if k == keeper]
+        for keeper, kicker in pairs:
+            plan = MatchPlan(index, self.payload(by_name[kicker]),
+                             derive_seed(self.seed, "eval", keeper, kicker),
+                             self.cfg.league.eval_trials)
+            ids[index] = (keeper, kicker)
+            index += 1
+            tasks.append(Task(f"{phase}/eval/{keeper}/{kicker}", self.env_kwargs, "keeper",
+                              self.payload(by_name[keeper]), False, (plan,)))
         return tasks

@@ -130,13 +130,17 @@ def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: 
     return {"rows": rows, "curves": curves}
 
 
-def over_seeds(rows: pd.DataFrame, column: str) -> pd.DataFrame:
-    """Mean and 95% t-interval over seeds of ``column``, per (config, meta)."""
+def over_seeds(rows: pd.DataFrame, column: str,
+               bounds: tuple[float, float] = (-np.inf, np.inf)) -> pd.DataFrame:
+    """Mean and 95% t-interval over seeds of ``column``, per (config, meta), the interval cut
+    to ``bounds``, the values the figure can take (a t-interval from 2 or 3 seeds is wide, and
+    a save rate's must not run below 0 or above 100%)."""
     def one(x: pd.Series) -> pd.Series:
         x = x.dropna().to_numpy(dtype=float)
         n = len(x)
         half = (stats.t.ppf(0.975, n - 1) * x.std(ddof=1) / np.sqrt(n)) if n > 1 else np.nan
-        return pd.Series({"mean": x.mean(), "low": x.mean() - half, "high": x.mean() + half,
+        low, high = np.clip([x.mean() - half, x.mean() + half], *bounds)
+        return pd.Series({"mean": x.mean(), "low": low, "high": high,
                           "seeds": n, "min": x.min(), "max": x.max()})
 
     return rows.groupby(["config", "meta"], sort=False)[column].apply(one).unstack()

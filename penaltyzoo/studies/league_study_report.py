@@ -9,6 +9,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from penaltyzoo.analysis.figures import pyplot, save_figure
@@ -42,9 +43,10 @@ def _mean_cell(stats: pd.Series, unit: str, scale: float = 100.0) -> str:
 def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
     """One row per meta-strategy: mean [95% t-interval over seeds] of each figure, and whether
     the targets hold in every seed."""
-    nash = over_seeds(rows, "nash_conv")
-    guar = over_seeds(rows, "kicker_best_response")
-    wall = over_seeds(rows, "wall_seconds")
+    # NashConv is two gains of at most 100 points each; a save rate lies in [0, 100%]
+    nash = over_seeds(rows, "nash_conv", (0.0, 2.0))
+    guar = over_seeds(rows, "kicker_best_response", (0.0, 1.0))
+    wall = over_seeds(rows, "wall_seconds", (0.0, np.inf))
     out = []
     for (config, meta), _ in nash.iterrows():
         mine = rows[(rows["config"] == config) & (rows["meta"] == meta)]
@@ -108,7 +110,9 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
             f"what scripted run-up plans guarantee (docs/scenarios.md)",
             f"keeper's Nash mixture: {mix}", f"kicker's Nash mixture: {kmix}"]))
     t = meta_table(rows, gv)
-    blocks += [paragraph("Mean over seeds [95% t-interval]. NashConv = the kicker's gain by "
+    blocks += [paragraph("Mean over seeds [95% t-interval over seeds, cut to the values the "
+                         "figure can take: 0-100% for a save rate, 0-200 points for NashConv]. "
+                         "NashConv = the kicker's gain by "
                          "its best pure shot against the Nash keeper plus the keeper's gain by "
                          "its best response found (the scripted grid or a fresh DQN) against "
                          "the Nash kicker; 0 is an exact equilibrium."), table(t),
