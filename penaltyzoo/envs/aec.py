@@ -44,7 +44,7 @@ from penaltyzoo.envs.inputs import (
     kicker_actions_of,
 )
 from penaltyzoo.envs.manual import MANUAL
-from penaltyzoo.envs.observations import KickerObservation, make_keeper_observation
+from penaltyzoo.envs.observations import make_keeper_observation, make_kicker_observation
 from penaltyzoo.envs.render import Renderer
 from penaltyzoo.envs.rewards import make_keeper_reward
 from penaltyzoo.envs.roles import RoleDescription, check_role
@@ -82,7 +82,7 @@ class raw_env(AECEnv):
         kicker_actions: str = "box", kicker_aims: int = 9,
         kicker_powers: Sequence[float] = (40.0,), kicker_aim_margin: float | None = None,
         kicker_rewards: Mapping[str, float] | None = None, max_shot_angle: float = 60.0,
-        kicker_may_wait: bool = False,
+        kicker_may_wait: bool = False, kicker_observation: str = "position",
         # the trial
         run_up_cycles: int = 0, max_cycles: int = 200, centre_half_width: float | None = None,
         render_mode: str | None = None,
@@ -102,7 +102,7 @@ class raw_env(AECEnv):
         self.sim = Simulator(p, noise)
         self.keeper_obs = make_keeper_observation(
             keeper_observation, p, **dict(observation_options or {}))
-        self.kicker_obs = KickerObservation(p, self.run_up_cycles)
+        self.kicker_obs = make_kicker_observation(kicker_observation, p, self.run_up_cycles)
         self.keeper_action_table = keeper_action_set(keeper_actions, keeper_stay)
         self.reward_fn = make_keeper_reward(keeper_reward, outcome_rewards, shaping_scale)
         kicker_space = self._set_kicker(kicker_actions, kicker_aims, kicker_powers,
@@ -122,8 +122,7 @@ class raw_env(AECEnv):
             "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
             "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
         }
-        if self.kicker_may_wait:    # only when set, so the configs of older runs still match
-            self.config["kicker_may_wait"] = True
+        self.config.update(self._later_options(kicker_observation))
         self._set_spaces(kicker_space)
         self._renderer, (self.np_random, _) = None, seeding.np_random(None)
         self.agents: list[str] = []
@@ -144,6 +143,14 @@ class raw_env(AECEnv):
             self.kicker_action_table = with_wait(self.kicker_action_table)
             space = spaces.Discrete(len(self.kicker_action_table))
         return space
+
+    def _later_options(self, kicker_observation: str) -> dict[str, Any]:
+        """The options added after the first runs, only where set, so that the configs of older
+        runs still match."""
+        out: dict[str, Any] = {"kicker_may_wait": True} if self.kicker_may_wait else {}
+        if kicker_observation != "position":
+            out["kicker_observation"] = kicker_observation
+        return out
 
     def _set_spaces(self, kicker_space: spaces.Space) -> None:
         self.possible_agents = [KICKER, KEEPER]
@@ -206,7 +213,7 @@ class raw_env(AECEnv):
     def observe(self, agent: str) -> np.ndarray:
         if agent == KEEPER:
             return self.keeper_obs.encode(self._state)
-        return self.kicker_obs.encode(self._state)
+        return self.kicker_obs.encode(self._state, self.sim.cycle)
 
     # ------------------------------------------------------------------ step
     def step(self, action: Any) -> None:

@@ -47,11 +47,14 @@ index  feature                                                  scaled by
 8      +1 once the ball moves, else -1
 =====  =======================================================  ===========================
 
-``kicker_0``: ``Box(-1, 1, (3,))``: 0 keeper x / penalty distance, 1 keeper y / half goal
-width, 2 ``min(run_up_cycles / 10, 1)``.
+``kicker_0``, ``kicker_observation="position"`` (default): ``Box(-1, 1, (3,))``: 0 keeper x /
+penalty distance, 1 keeper y / half goal width, 2 ``min(run_up_cycles / 10, 1)``.
+``kicker_observation="watching"`` (for a kicker that may wait): ``Box(-1, 1, (5,))``: 0 keeper
+x / penalty distance, 1 keeper y / half goal width, 2 keeper vx, 3 keeper vy (player speed
+max), 4 the cycles left to shoot / ``run_up_cycles`` (0 at the cycle it must shoot).
 
 With ``homogeneous=True`` (Parallel only) both agents see one ``Box``: ``[is_kicker,
-is_keeper, kicker block (3), keeper block (25 or 9)]``, the other role's block zero
+is_keeper, kicker block (3 or 5), keeper block (25 or 9)]``, the other role's block zero
 (:mod:`penaltyzoo.envs.homogeneous`).  With ``action_mask="observation"`` each observation is
 ``{"observation": ..., "action_mask": int8}``, PettingZoo's convention.
 
@@ -118,7 +121,8 @@ Arguments
 the posts),
 ``kicker_rewards=None`` (``{"goal": 1, "other": -1}``), ``max_shot_angle=60.0``,
 ``kicker_may_wait=False`` (the kicker may wait, watching, until ``run_up_cycles``; needs
-``"aim"``).  ``run_up_cycles=0``: cycles the keeper moves before the ball is struck.
+``"aim"``), ``kicker_observation="position"`` (or ``"watching"``, its velocity and the time
+left too).  ``run_up_cycles=0``: cycles the keeper moves before the ball is struck.
 ``max_cycles=200``.  ``centre_half_width=None`` (goal width / 6: the record's "centre" side).
 ``render_mode=None`` (``"rgb_array"``, ``"human"``).  The Parallel env adds
 ``homogeneous=False``, ``action_mask=None`` (``"observation"`` when homogeneous, else

@@ -178,9 +178,12 @@ class KinematicObservation:
 
 
 class KickerObservation:
-    """What the kicker sees before it shoots: the keeper's position and the run-up it will get."""
+    """What the kicker sees before it shoots: the keeper's position and the run-up it will get.
 
-    name = "kicker"
+    Enough for a kicker that shoots once, at once (the keeper is always on its line then).
+    ``cycle`` is the simulator's cycle, unused here (see :class:`WatchingKickerObservation`)."""
+
+    name = "position"
     mirror = SignedPermutation(np.arange(3), np.array([1, -1, 1]))
 
     def __init__(self, preset: Preset, run_up_cycles: int) -> None:
@@ -188,11 +191,48 @@ class KickerObservation:
         self.run_up = min(run_up_cycles / 10.0, 1.0)
         self.space = spaces.Box(-1.0, 1.0, (3,), np.float32)
 
-    def encode(self, state: SimState) -> np.ndarray:
+    def encode(self, state: SimState, cycle: int = 0) -> np.ndarray:
         kx, ky = state.keeper_x, state.keeper_y
         p = self.preset
         return np.clip(np.array([kx / p.penalty_distance, ky / p.half_goal, self.run_up],
                                 np.float32), -1.0, 1.0)
+
+
+class WatchingKickerObservation(KickerObservation):
+    """What a kicker that may wait (``kicker_may_wait``) sees each cycle of the run-up: the
+    keeper's position and velocity, and the cycles it has left to shoot.
+
+    A keeper that commits early shows it first in its velocity (a dash moves it a few
+    centimetres in the first cycle but sets it moving at once), so a kicker that is to punish
+    it must see the velocity, not only the position; and the value of waiting depends on how
+    long it may still wait, which the position alone does not tell."""
+
+    name = "watching"
+    mirror = SignedPermutation(np.arange(5), np.array([1, -1, 1, -1, 1]))
+
+    def __init__(self, preset: Preset, run_up_cycles: int) -> None:
+        super().__init__(preset, run_up_cycles)
+        self.run_up_cycles = int(run_up_cycles)
+        self.space = spaces.Box(-1.0, 1.0, (5,), np.float32)
+
+    def encode(self, state: SimState, cycle: int = 0) -> np.ndarray:
+        p, vmax = self.preset, self.preset.player_speed_max
+        left = max(self.run_up_cycles - cycle, 0) / max(self.run_up_cycles, 1)
+        return np.clip(np.array([state.keeper_x / p.penalty_distance, state.keeper_y / p.half_goal,
+                                 state.keeper_vx / vmax, state.keeper_vy / vmax, left],
+                                np.float32), -1.0, 1.0)
+
+
+KICKER_OBSERVATIONS: dict[str, type[KickerObservation]] = {
+    "position": KickerObservation, "watching": WatchingKickerObservation}
+
+
+def make_kicker_observation(name: str, preset: Preset, run_up_cycles: int) -> KickerObservation:
+    """The kicker's encoder ``name`` (``position``, the default, or ``watching``)."""
+    if name not in KICKER_OBSERVATIONS:
+        raise ValueError(f"unknown kicker_observation {name!r}; valid: "
+                         f"{', '.join(KICKER_OBSERVATIONS)}")
+    return KICKER_OBSERVATIONS[name](preset, run_up_cycles)
 
 
 KEEPER_OBSERVATIONS = {"thesis": ThesisObservation, "kinematic": KinematicObservation}

@@ -28,6 +28,21 @@ ball arrives slower, and a keeper in its path stops most such shots.
 ``docs/scenarios.md`` (``penaltyzoo game-value``) measures the game: its value without learning
 (``V_grid``), its mixtures, and that neither side has a pure best strategy.
 
+``watching``: ``contested`` with a kicker that watches the keeper during the run-up
+(``kicker_may_wait``, :mod:`penaltyzoo.envs.timing`): at each of cycles 0 to ``run_up_cycles``
+it either shoots, struck that very cycle, or waits, and at cycle ``run_up_cycles`` it must
+shoot.  It sees the keeper's position and velocity and the cycles it has left
+(``kicker_observation="watching"``,
+:class:`~penaltyzoo.envs.observations.WatchingKickerObservation`).  In ``contested`` the keeper's
+run-up is free: the kicker cannot see it, so a keeper that dashes to one side loses only the
+other side's shots, and its Nash mixture does commit early.  Here a keeper that commits early
+shows its side while the kicker may still aim, and the kicker shoots to the other one (the
+keeper-dependent kicker of Chiappori, Levitt and Groseclose 2002, who found kickers do); a
+kicker that waits long gives the keeper the run-up, one that shoots early gives it none but
+sees nothing.  The scripted kickers that play it are ``agents.timed`` (a shot at a fixed
+cycle; a wait until the keeper moves, then the side away from it), and the learning one
+``agents.watcher``.
+
 The scripted keepers that move during the run-up are ``guess`` (``agents.keepers.GuessingKeeper``:
 an oracle shown a phantom shot at ``guess_y`` before the ball moves) and ``plan``
 (``agents.plans.PlanKeeper``: one action held for a number of run-up cycles, then the oracle).
@@ -48,6 +63,16 @@ SCENARIOS: dict[str, dict[str, Any]] = {
         "kicker_aims": 7,
         "kicker_powers": [40.0, 70.0],
         "keeper_stay": True,
+    },
+    "watching": {
+        "preset": "contested",
+        "run_up_cycles": 5,
+        "kicker_actions": "aim",
+        "kicker_aims": 7,
+        "kicker_powers": [40.0, 70.0],
+        "keeper_stay": True,
+        "kicker_may_wait": True,
+        "kicker_observation": "watching",
     },
 }
 

@@ -47,7 +47,7 @@ ORACLE = AgentPayload("oracle", "oracle", {}, None)
 # env options that change only what a learning keeper sees and is rewarded with: scripted
 # players ignore them, so they are not part of the game
 LEARNING_ONLY = ("keeper_observation", "observation_options", "keeper_reward", "outcome_rewards",
-                 "shaping_scale", "render_mode")
+                 "shaping_scale", "render_mode", "kicker_observation")
 
 
 def game_of(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
