@@ -42,6 +42,7 @@ from penaltyzoo.envs.inputs import (
     check_options,
     discrete_index,
     kicker_actions_of,
+    later_options,
 )
 from penaltyzoo.envs.manual import MANUAL
 from penaltyzoo.envs.observations import make_keeper_observation, make_kicker_observation
@@ -122,7 +123,7 @@ class raw_env(AECEnv):
             "max_shot_angle": max_shot_angle, "run_up_cycles": self.run_up_cycles,
             "max_cycles": self.max_cycles, "centre_half_width": self.centre_half_width,
         }
-        self.config.update(self._later_options(kicker_observation))
+        self.config.update(later_options(self.kicker_may_wait, kicker_observation))
         self._set_spaces(kicker_space)
         self._renderer, (self.np_random, _) = None, seeding.np_random(None)
         self.agents: list[str] = []
@@ -143,14 +144,6 @@ class raw_env(AECEnv):
             self.kicker_action_table = with_wait(self.kicker_action_table)
             space = spaces.Discrete(len(self.kicker_action_table))
         return space
-
-    def _later_options(self, kicker_observation: str) -> dict[str, Any]:
-        """The options added after the first runs, only where set, so that the configs of older
-        runs still match."""
-        out: dict[str, Any] = {"kicker_may_wait": True} if self.kicker_may_wait else {}
-        if kicker_observation != "position":
-            out["kicker_observation"] = kicker_observation
-        return out
 
     def _set_spaces(self, kicker_space: spaces.Space) -> None:
         self.possible_agents = [KICKER, KEEPER]

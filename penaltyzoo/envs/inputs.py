@@ -144,3 +144,12 @@ def check_inputs(noise: Any, keeper_stay: Any, outcome_rewards: Any, kicker_rewa
                         ("centre_half_width", centre_half_width)):
         if value is not None:
             check_number(name, value, 0)
+
+
+def later_options(kicker_may_wait: bool, kicker_observation: str) -> dict[str, Any]:
+    """The env's options added after its first runs, for its ``config``: only those set away
+    from their defaults, so that the configs of older runs still match."""
+    out: dict[str, Any] = {"kicker_may_wait": True} if kicker_may_wait else {}
+    if kicker_observation != "position":
+        out["kicker_observation"] = kicker_observation
+    return out
