@@ -181,3 +181,90 @@ def test_play_keeper_plays_the_rest_of_a_kicked_trial():
     last = play_keeper(trial, keeper, obs, info)
     assert last.done and trial.done and trial.record is env.last_record
     assert last.info["keeper_return"] == trial.record["keeper_reward"]
+
+
+# ------------------------------------------------------------------ a kicker that may wait
+WAITING = {"kicker_actions": "aim", "kicker_aims": 3, "run_up_cycles": 3, "keeper_stay": True,
+           "kicker_may_wait": True, "kicker_observation": "watching"}
+WAIT = 3                                   # 3 aims x 1 power, then the wait
+
+
+def _agent_iter_both(env_kwargs, seed, keeper_actions, kicker_actions):
+    """Each role's transitions as a PettingZoo agent_iter loop over the wrapped env sees them."""
+    env = penaltyzoo.env(**env_kwargs)
+    env.reset(seed=seed)
+    out = {KEEPER: [], KICKER: []}
+    prev, turns = {KEEPER: None, KICKER: None}, {KEEPER: 0, KICKER: 0}
+    plans = {KEEPER: keeper_actions, KICKER: kicker_actions}
+    for agent in env.agent_iter():
+        obs, reward, terminated, truncated, _ = env.last()
+        if prev[agent] is not None:
+            out[agent].append((*prev[agent], reward, obs, terminated, truncated))
+        action = None
+        if not (terminated or truncated):
+            action = plans[agent][turns[agent] % len(plans[agent])]   # as Learner cycles
+            turns[agent] += 1
+        prev[agent] = (obs, action)
+        env.step(action)
+    return out, env.unwrapped.last_record
+
+
+def _same(learned, expected):
+    assert len(learned) == len(expected) > 0
+    for (o, a, r, n, te, tr), (eo, ea, er, en, ete, etr) in zip(learned, expected, strict=True):
+        assert np.array_equal(o, eo) and a == ea and r == er and np.array_equal(n, en)
+        assert (te, tr) == (ete, etr)
+
+
+@pytest.mark.parametrize("kicker_actions", [[WAIT, WAIT, 0], [1], [WAIT, WAIT, WAIT, 2]])
+def test_a_kicker_that_may_wait_is_asked_every_cycle_until_it_shoots(kicker_actions):
+    events = []
+    env = penaltyzoo.raw_env(**WAITING)
+    keeper = Learner(events, "keeper", [2, 2, 6, 0])
+    kicker = Learner(events, "kicker", kicker_actions)
+    log = Log(events)
+    record = play_trial(Trial(env, hooks=[log]), keeper, kicker, seed=5)
+    # the kicker is asked once per cycle until it shoots, and learns from each of its actions
+    learned = [e[1] for e in events if e[0] == "kicker.learn"]
+    assert kicker.turn == len(kicker_actions) == len(learned)
+    assert [t[1] for t in learned] == kicker_actions
+    assert all(t[2] == 0.0 and not t[4] for t in learned[:-1])
+    assert learned[-1][2] == record["kicker_reward"] and learned[-1][4]
+    # the kick is heard once, after the keeper's steps of the cycles the kicker waited
+    kinds = [e[0] for e in events if e[0] in ("kick", "step")]
+    assert kinds.count("kick") == 1 and kinds.index("kick") == len(kicker_actions) - 1
+    # both learners get the transitions a PettingZoo agent_iter loop gives them
+    expected, expected_record = _agent_iter_both(WAITING, 5, [2, 2, 6, 0], kicker_actions)
+    _same(learned, expected[KICKER])
+    _same([e[1] for e in events if e[0] == "keeper.learn"], expected[KEEPER])
+    assert record["outcome"] == expected_record["outcome"]
+    assert record["cycles"] == expected_record["cycles"]
+
+
+def test_the_trial_hands_a_waiting_kicker_its_observation_and_mask_call_by_call():
+    trial = Trial(penaltyzoo.raw_env(**WAITING))
+    obs, info = trial.reset(seed=2)
+    assert trial.kicker_to_act and obs.shape == (5,) and info["action_mask"][WAIT] == 1
+    for cycle in range(1, 4):
+        trial.kick(WAIT)
+        assert not trial.kicker_to_act
+        trial.keeper_step(0)
+        assert trial.kicker_to_act
+        obs, info = trial.kicker_observation()
+        assert info["cycle"] == cycle and obs[4] == pytest.approx(1 - cycle / 3)
+    assert info["action_mask"][WAIT] == 0           # cycle run_up_cycles: it must shoot
+    with pytest.raises(ValueError, match="masked"):
+        trial.kick(WAIT)
+    trial.kick(1)
+    while not trial.done:
+        assert not trial.kicker_to_act
+        trial.keeper_step(6)
+    with pytest.raises(RuntimeError, match="out of order"):
+        trial.kicker_observation()
+
+
+def test_the_gymnasium_views_refuse_a_kicker_that_may_wait():
+    from penaltyzoo.play.gym_views import KickerEnv
+
+    with pytest.raises(ValueError, match="may wait"):
+        KickerEnv(**WAITING)

@@ -26,6 +26,10 @@ class _View(gym.Env):
 
     def __init__(self, render_mode: str | None = None, **env_kwargs: Any) -> None:
         self.game = raw_env(render_mode=render_mode, **env_kwargs)
+        if self.game.kicker_may_wait:
+            raise ValueError("the Gymnasium views play a kicker that shoots once, at once; a "
+                             "kicker that may wait (kicker_may_wait=True) plays in the AEC or "
+                             "Parallel env, or the trial loop (penaltyzoo.play.loop)")
         self.trial = Trial(self.game)
         self.render_mode = render_mode
         self.last_record: dict | None = None

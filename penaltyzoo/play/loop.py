@@ -1,5 +1,6 @@
 """The trial loop: the one place that plays "the kicker shoots once, then the keeper acts every
-cycle until the referee ends the trial".
+cycle until the referee ends the trial", or, with a kicker that may wait (``kicker_may_wait``),
+"the kicker acts each cycle until it shoots, the keeper every cycle until the end".
 
 :class:`Trial` plays a trial one call at a time, so that something driven from outside (the
 Gymnasium views) can step it::
@@ -10,6 +11,11 @@ Gymnasium views) can step it::
     step = trial.keeper_step(action)              # a Step; repeat until step.done
     trial.record, trial.kicker_result()           # the env's record; the kicker's Step
 
+A kicker that may wait takes its turns through the same calls: its ``kick(action)`` may be the
+wait, and then, after a keeper step, ``trial.kicker_to_act`` is True and
+``trial.kicker_observation()`` gives what it sees for its next ``kick``; it must shoot by cycle
+``run_up_cycles`` (its mask says so).
+
 :func:`play_trial` drives a trial with two agents (what :class:`~penaltyzoo.play.match.Match`
 runs), :func:`play_keeper` the keeper's part alone.  They call the agents as the protocol of
 :mod:`penaltyzoo.play.agent` says: a learner gets ``learn(obs, action, reward, next_obs,
@@ -19,7 +25,8 @@ loop would give it, without the iterator's overhead.
 Hooks watch a trial without changing it (Tianshou's collector with step hooks is the model): a
 :class:`TrialHook` hears of the kick, of every keeper step and of the end, whoever drives the
 trial, after the env has moved and before any agent learns from it.  A frame recorder
-(:class:`penaltyzoo.play.frames.FrameRecorder`) is one.
+(:class:`penaltyzoo.play.frames.FrameRecorder`) is one.  ``on_kick`` is the kicker's shot: a
+kicker that waits has it after the keeper's steps of the cycles it waited.
 """
 
 from __future__ import annotations
@@ -33,7 +40,7 @@ from pettingzoo import AECEnv
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.play.agent import Agent
 
-__all__ = ["Step", "Trial", "TrialHook", "play_keeper", "play_trial"]
+__all__ = ["Step", "Trial", "TrialHook", "play_keeper", "play_trial", "play_watched"]
 
 
 class Step(NamedTuple):
@@ -89,10 +96,7 @@ class Trial:
                 raise TypeError(f"trial hook {hook!r} has no {', '.join(missing)}; subclass "
                                 "penaltyzoo.play.loop.TrialHook")
         self.env: raw_env = env.unwrapped
-        if self.env.kicker_may_wait:
-            raise ValueError("a trial plays a kicker that shoots once, at once; a kicker that "
-                             "may wait (kicker_may_wait=True) plays in the AEC env's own loop "
-                             "or in penaltyzoo.parallel_env()")
+        self.waiting = self.env.kicker_may_wait          # the kicker acts until it shoots
         self.hooks = tuple(hooks)
         self.record: dict[str, Any] | None = None
         self._stage = "new"
@@ -105,6 +109,18 @@ class Trial:
         """The referee has ended the trial (``record`` is its record)."""
         return self._stage == "over"
 
+    @property
+    def kicker_to_act(self) -> bool:
+        """The kicker acts next (``kick``): after ``reset``, and after a keeper step while a
+        kicker that may wait has not shot."""
+        return self._stage == "kick"
+
+    def kicker_observation(self) -> tuple[np.ndarray, Mapping[str, Any]]:
+        """What the kicker sees for its next ``kick``: its observation and info (its
+        ``action_mask`` among them when it may wait)."""
+        self._expect("kick", "kicker_observation")
+        return self._shot_obs, self.env.infos[KICKER]
+
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, Mapping[str, Any]]:
         """A new trial (``seed`` as for the env's ``reset``): the kicker's observation and info."""
         env = self.env
@@ -114,14 +130,16 @@ class Trial:
         return self._shot_obs, env.infos[KICKER]
 
     def kick(self, action: Any) -> tuple[np.ndarray, Mapping[str, Any]]:
-        """The kicker's one shot: the keeper's first observation and info."""
+        """The kicker's shot (or, when it may wait, its wait): the keeper's observation and info
+        for its next step."""
         self._expect("kick", "kick")
         env = self.env
         env.step(action)                   # a bad shot raises here and leaves the trial as it was
         self._shot, self._stage = action, "keeper"
         self._obs = env.observe(KEEPER)
-        for hook in self.hooks:
-            hook.on_kick(self)
+        if env.shot_taken:
+            for hook in self.hooks:
+                hook.on_kick(self)
         return self._obs, env.infos[KEEPER]
 
     def keeper_step(self, action: Any) -> Step:
@@ -144,10 +162,12 @@ class Trial:
             self.record = env.last_record
             for hook in self.hooks:
                 hook.on_end(self, self.record)
+        elif self.waiting and env.agent_selection == KICKER:     # it waited: its turn again
+            self._stage, self._shot_obs = "kick", env.observe(KICKER)
         return step
 
     def kicker_result(self) -> Step:
-        """The kicker's one transition, once the trial is over: the observation it shot from, its
+        """The kicker's last transition, once the trial is over: the observation it shot from, its
         shot, its reward for the outcome (the record's ``kicker_reward``), its last observation."""
         self._expect("over", "kicker_result")
         env = self.env
@@ -162,7 +182,8 @@ class Trial:
 def play_keeper(trial: Trial, keeper: Agent, observation: np.ndarray, info: Mapping[str, Any],
                 learn: bool = False) -> Step:
     """The keeper acts on ``observation`` and ``info`` (those the kick returned), then on what
-    each step returns, until the referee ends the trial; learning after each action if
+    each step returns, until the referee ends the trial (a kicker that shoots once; one that may
+    wait plays through :func:`play_watched`); learning after each action if
     ``learn``.  Returns the last step."""
     while True:
         step = trial.keeper_step(keeper.act(observation, info))
@@ -175,15 +196,42 @@ def play_keeper(trial: Trial, keeper: Agent, observation: np.ndarray, info: Mapp
             return step
 
 
+def play_watched(trial: Trial, keeper: Agent, kicker: Agent, observation: np.ndarray,
+                 info: Mapping[str, Any], learn: bool, learn_kicker: bool) -> None:
+    """A kicker that may wait, from its first ``observation`` and ``info`` (those the reset
+    returned), acting on each of its turns until it shoots, the keeper every cycle until the
+    end.  Each wait is learnt from (reward 0, not terminal) when the kicker sees the next
+    cycle, if ``learn_kicker``; the shot is left to :meth:`Trial.kicker_result`."""
+    kicker_obs, action = observation, kicker.act(observation, info)
+    observation, info = trial.kick(action)
+    while True:
+        step = trial.keeper_step(keeper.act(observation, info))
+        before, act, reward, observation, terminated, truncated, info = step
+        if learn:
+            keeper.learn(before, act, reward, observation, terminated, truncated)
+        if terminated or truncated:
+            return
+        if trial.kicker_to_act:
+            seen, kicker_info = trial.kicker_observation()
+            if learn_kicker:
+                kicker.learn(kicker_obs, action, trial.env.rewards[KICKER], seen, False, False)
+            kicker_obs, action = seen, kicker.act(seen, kicker_info)
+            observation, info = trial.kick(action)
+
+
 def play_trial(trial: Trial, keeper: Agent, kicker: Agent, seed: int | None,
                learn: bool = True, learn_kicker: bool | None = None) -> dict[str, Any]:
     """One trial between two agents; returns the env's trial record.  The keeper learns after
-    each of its actions if ``learn``, the kicker once the outcome is known if ``learn_kicker``
-    (default: as ``learn``); then both hear ``end_trial(record)``, keeper first."""
+    each of its actions if ``learn``, the kicker once the outcome of each of its actions is known
+    if ``learn_kicker`` (default: as ``learn``); then both hear ``end_trial(record)``, keeper
+    first.  A kicker that may wait acts every cycle until it shoots (:func:`play_watched`)."""
     learn_kicker = learn if learn_kicker is None else learn_kicker
     shot_obs, info = trial.reset(seed)
-    observation, info = trial.kick(kicker.act(shot_obs, info))
-    play_keeper(trial, keeper, observation, info, learn)
+    if trial.waiting:
+        play_watched(trial, keeper, kicker, shot_obs, info, learn, learn_kicker)
+    else:
+        observation, info = trial.kick(kicker.act(shot_obs, info))
+        play_keeper(trial, keeper, observation, info, learn)
     record = trial.record
     if learn_kicker:
         obs, shot, reward, next_obs, terminated, truncated, _ = trial.kicker_result()

@@ -1,8 +1,9 @@
 """Playing trials: any keeper against any kicker through the AEC env, one record per trial.
 
 A :class:`Match` plays each trial through the trial loop (:func:`penaltyzoo.play.loop.
-play_trial`): the kicker shoots once, the keeper acts until the end, each learning from what a
-PettingZoo ``agent_iter`` loop would give it.  Hooks given to a match watch every trial it plays.
+play_trial`): the kicker shoots once (or, when it may wait, acts every cycle until it shoots),
+the keeper acts until the end, each learning from what a PettingZoo ``agent_iter`` loop would
+give it.  Hooks given to a match watch every trial it plays.
 """
 
 from __future__ import annotations
