@@ -15,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 
 from penaltyzoo.envs.inputs import BOX_TOLERANCE
+from penaltyzoo.envs.timing import WAIT
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 
 
@@ -66,8 +67,11 @@ class ScriptedKicker(BaseAgent):
         """The action for a shot in the env's kicker action set."""
         space = self.context.action_space
         if isinstance(space, gym.spaces.Discrete):
-            table = np.asarray([(a.angle, a.power) for a in self.context.kicker_actions])
+            actions = self.context.kicker_actions
+            table = np.asarray([(a.angle, a.power) for a in actions])
             cost = np.abs(table[:, 0] - angle_deg) + 1e-3 * np.abs(table[:, 1] - power)
+            # the wait (a kicker that may wait: the table's last entry) is not a shot
+            cost[[a.kind == WAIT.kind for a in actions]] = np.inf
             return int(np.argmin(cost))
         angle = float(np.clip(angle_deg, space.low[0], space.high[0]))
         return np.array([angle, min(power, float(space.high[1]))], dtype=np.float32)
