@@ -31,7 +31,8 @@ def _pair(value: Sequence[float], name: str) -> tuple[float, float]:
     return lo, hi
 
 
-def _power(power: float) -> float:
+def checked_power(power: float) -> float:
+    """A scripted kicker's shot power, checked: in (0, 100]."""
     if not 0.0 < float(power) <= 100.0:
         raise ValueError(f"power must be in (0, 100], got {power!r}")
     return float(power)
@@ -87,7 +88,7 @@ class SpreadKicker(ScriptedKicker):
                  offset: float = 0.0, whole_degrees: bool = True) -> None:
         super().__init__()
         self.angle_range = _pair(angle_range, "angle_range")
-        self.power = _power(power)
+        self.power = checked_power(power)
         self.offset = float(offset)
         self.whole_degrees = bool(whole_degrees)
         lo, hi = self.angle_range
@@ -125,7 +126,7 @@ class CornerKicker(ScriptedKicker):
         self.angle_range = _pair(angle_range, "angle_range")
         if self.angle_range[0] < 0:
             raise ValueError("corner angle_range holds magnitudes: both ends must be >= 0")
-        self.power = _power(power)
+        self.power = checked_power(power)
         self.name = f"corner[{side},{self.probability:g}]"
 
     def choose(self) -> tuple[float, float]:
@@ -145,7 +146,7 @@ class FixedKicker(ScriptedKicker):
 
     def __init__(self, angle: float = 0.0, power: float = 40.0) -> None:
         super().__init__()
-        self.angle, self.power = float(angle), _power(power)
+        self.angle, self.power = float(angle), checked_power(power)
         self.name = f"fixed[{self.angle:g}]"
 
     def choose(self) -> tuple[float, float]:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.kickers import ScriptedKicker, _power
+from agents.kickers import ScriptedKicker, checked_power
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.play.agent import AgentContext
 
@@ -57,7 +57,7 @@ class TimedKicker(_WaitingKicker):
 
     def __init__(self, angle: float = 0.0, power: float = 40.0, cycle: int = 0) -> None:
         super().__init__()
-        self.angle, self.power = float(angle), _power(power)
+        self.angle, self.power = float(angle), checked_power(power)
         self.cycle = _cycle(cycle, "timed kicker: cycle")
         self.name = f"timed[{shot_label(self.angle, self.power)[5:-1]}@{self.cycle}]"
 
@@ -83,9 +83,9 @@ class ReactiveKicker(_WaitingKicker):
     def __init__(self, angle: float = 0.0, power: float = 70.0, away_angle: float | None = None,
                  away_power: float | None = None, threshold: float = 0.05) -> None:
         super().__init__()
-        self.angle, self.power = float(angle), _power(power)
+        self.angle, self.power = float(angle), checked_power(power)
         self.away_angle = abs(float(self.angle if away_angle is None else away_angle))
-        self.away_power = _power(self.power if away_power is None else away_power)
+        self.away_power = checked_power(self.power if away_power is None else away_power)
         if not float(threshold) > 0.0:
             raise ValueError(f"reactive kicker: threshold must be > 0 metres, got {threshold!r}")
         self.threshold = float(threshold)
