@@ -157,7 +157,8 @@ class FixedKicker(ScriptedKicker):
 
 
 class MixtureKicker(BaseAgent):
-    """A weighted mix of other kickers, one drawn per trial.
+    """A weighted mix of other kickers, one drawn per trial (at its first action: a kicker that
+    may wait acts again in the same trial, with the same member).
 
     ``components``: a list of ``{"spec": name-or-module:Class, "weight": w, **kwargs}``.
     """
@@ -186,7 +187,7 @@ class MixtureKicker(BaseAgent):
         self.weights = np.asarray(weights) / total
         self.name = "mixture[" + ",".join(
             f"{m.name}:{w:.2g}" for m, w in zip(self.members, self.weights, strict=True)) + "]"
-        self.current = 0
+        self.current: int | None = None      # this trial's member, drawn at its first action
 
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
@@ -194,8 +195,11 @@ class MixtureKicker(BaseAgent):
             member.setup(AgentContext(**{**context.__dict__, "seed": context.seed * 1000 + i + 1}))
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
-        self.current = int(self.rng.choice(len(self.members), p=self.weights))
+        if self.current is None:
+            self.current = int(self.rng.choice(len(self.members), p=self.weights))
         return self.members[self.current].act(observation, info)
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
-        self.members[self.current].end_trial(record)
+        if self.current is not None:
+            self.members[self.current].end_trial(record)
+        self.current = None

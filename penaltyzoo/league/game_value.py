@@ -7,7 +7,9 @@ therefore run-up plans followed by the oracle (the ``plan`` keeper, ``agents.pla
 of the keeper's action set held for 1 to ``run_up_cycles + 1`` cycles from the start (every
 cycle in which the keeper acts before it sees the ball move, the kick's own included), and the
 oracle alone (no plan).  They span where the keeper stands and how fast it moves when the ball
-is struck.  The grid's kickers are the scenario's pure shots.
+is struck.  The grid's kickers are the scenario's pure shots, or, for a kicker that may wait
+(``kicker_may_wait``), its timed strategies (:mod:`penaltyzoo.league.timed_grid`): when it shoots
+is its choice too, and the reactive kicker's answer to a keeper that commits early.
 
 Each cell is played until its 95% Wilson interval's half-width is at most ``half_width`` (1.5
 points by default): a pilot round, then rounds that give each cell the trials its rate asks
@@ -41,6 +43,7 @@ from penaltyzoo.league.backends import Backend
 from penaltyzoo.league.game_solution import GameValue, solve_game
 from penaltyzoo.league.measure import Cell, play_cells
 from penaltyzoo.league.tasks import AgentPayload
+from penaltyzoo.league.timed_grid import mirror_kickers, shots, timed_payloads
 
 FAMILIES = ("hold", "late")
 ORACLE = AgentPayload("oracle", "oracle", {}, None)
@@ -80,12 +83,18 @@ def plan_payloads(env: raw_env, family: str = "hold") -> list[AgentPayload]:
 
 def shot_payloads(env: raw_env) -> list[AgentPayload]:
     """A fixed kicker at each of the scenario's discrete shots, in table order."""
-    table = env.unwrapped.kicker_action_table
-    if not table:
+    if not env.unwrapped.kicker_action_table:
         raise ValueError("the game's value needs a discrete set of shots: kicker_actions = "
                          "'aim' (the env has 'box')")
     return [AgentPayload(shot_label(s.angle, s.power), "fixed",
-                         {"angle": s.angle, "power": s.power}, None) for s in table]
+                         {"angle": s.angle, "power": s.power}, None) for s in shots(env)]
+
+
+def kicker_payloads(env: raw_env) -> list[AgentPayload]:
+    """The grid's kickers: the pure shots, or a waiting kicker's timed strategies."""
+    if env.unwrapped.kicker_may_wait:
+        return timed_payloads(env)
+    return shot_payloads(env)
 
 
 def mixture_payload(label: str, kickers: Sequence[AgentPayload], weights: Sequence[float]
@@ -96,19 +105,19 @@ def mixture_payload(label: str, kickers: Sequence[AgentPayload], weights: Sequen
     return AgentPayload(label, "mixture", {"components": comps}, None)
 
 
-def mirror_indices(env: raw_env, keepers: Sequence[AgentPayload]
+def mirror_indices(env: raw_env, keepers: Sequence[AgentPayload],
+                   kickers: Sequence[AgentPayload] | None = None
                    ) -> tuple[list[int], list[int]]:
-    """For each keeper and each shot, the index of its left-right mirror image."""
-    raw = env.unwrapped
-    actions = raw.keeper_mirror_action
-    table = raw.kicker_action_table
-    # aim points come from a linspace, so a shot and its mirror differ in the 14th digit
-    shots = [min(range(len(table)), key=lambda j, s=s: (table[j].power != s.power,
-                                                          abs(table[j].angle + s.angle)))
-             for s in table]
-    if actions is None or any(abs(table[j].angle + s.angle) > 1e-9 or table[j].power != s.power
-                              for s, j in zip(table, shots, strict=True)):
+    """For each keeper and each kicker (default: the pure shots), the index of its left-right
+    mirror image."""
+    actions = env.unwrapped.keeper_mirror_action
+    if actions is None:
         raise ValueError("the action sets are not mirror symmetric; measure with mirror = False")
+    try:
+        columns = mirror_kickers(shot_payloads(env) if kickers is None else kickers)
+    except ValueError:
+        raise ValueError("the action sets are not mirror symmetric; measure with mirror = "
+                         "False") from None
     key = {(k.spec, json.dumps(dict(k.args), sort_keys=True)): i for i, k in enumerate(keepers)}
     out = []
     for k in keepers:
@@ -116,7 +125,7 @@ def mirror_indices(env: raw_env, keepers: Sequence[AgentPayload]
         if "action" in args:
             args["action"] = actions[args["action"]]
         out.append(key[(k.spec, json.dumps(args, sort_keys=True))])
-    return out, list(shots)
+    return out, columns
 
 
 def cell_index(rows: int, cols: int, mirror_rows: Sequence[int] | None,
@@ -198,11 +207,12 @@ def measure_game_value(env_kwargs: Mapping[str, Any], name: str, *, seed: int = 
                        store: str | Path | None = None, progress: bool | None = None
                        ) -> GameValue:
     """``V_grid`` of the game ``env_kwargs`` (named ``name`` in seeds and tables): the plan grid
-    against every pure shot, each cell to a 95% half-width of ``half_width`` (or
-    ``max_trials``), solved, with a ``draws``-fold bootstrap interval."""
+    against every pure shot (or timed strategy, :func:`kicker_payloads`), each cell to a 95%
+    half-width of ``half_width`` (or ``max_trials``), solved, with a ``draws``-fold bootstrap
+    interval."""
     env = raw_env(**dict(env_kwargs))
-    keepers, kickers = plan_payloads(env, family), shot_payloads(env)
-    mirrors = mirror_indices(env, keepers) if mirror else (None, None)
+    keepers, kickers = plan_payloads(env, family), kicker_payloads(env)
+    mirrors = mirror_indices(env, keepers, kickers) if mirror else (None, None)
     env.close()
     index, cells = cell_index(len(keepers), len(kickers), *mirrors)
     identity = {"name": name, "env": dict(env_kwargs), "seed": seed, "mirror": mirror,

@@ -15,6 +15,7 @@ import pandas as pd
 from penaltyzoo.analysis.report_kit import Block, bullets, heading, interval, paragraph, pct, table
 from penaltyzoo.analysis.stats import wilson_interval
 from penaltyzoo.league.game_solution import GameValue
+from penaltyzoo.league.timed_grid import describe
 
 ARGUMENT = (
     "Why no keeper can do much better than `V_grid`: until the ball is struck the keeper sees "
@@ -86,8 +87,9 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
             paragraph(f"`V_grid` = **{interval(gv.value, lo, hi, '%')}**: the value of the "
                       f"matrix game of {len(gv.keepers)} scripted keepers (the oracle, and each "
                       f"dash held for 1 to {gv.env.get('run_up_cycles', 0) + 1} cycles from the "
-                      f"start of the run-up, then the oracle) against the {len(gv.kickers)} "
-                      f"pure shots; {gv.trials} trials in {gv.rounds} rounds, each cell played "
+                      f"start of the run-up, then the oracle) against "
+                      f"{describe(len(gv.kickers), gv.env)}; {gv.trials} trials in {gv.rounds} "
+                      f"rounds, each cell played "
                       f"until its 95% Wilson interval's half-width was at most "
                       f"{pct(gv.half_width, 1, ' points')} (widest: "
                       f"{pct(gv.max_half_width, 2, ' points')}); the interval is the 2.5-97.5 "

@@ -19,18 +19,18 @@ from penaltyzoo.league.backends import Backend
 from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.game_value import (
     blind_cycles,
+    kicker_payloads,
     mixture_payload,
     plan_payloads,
-    shot_payloads,
 )
 from penaltyzoo.league.measure import Cell, learned_response, play_cells
 from penaltyzoo.league.tasks import AgentPayload
 
 
 def grid_nash_kicker(gv: GameValue) -> AgentPayload:
-    """The grid's Nash kicker: one pure shot per trial, drawn by its Nash weight."""
+    """The grid's Nash kicker: one pure strategy per trial, drawn by its Nash weight."""
     env = raw_env(**gv.env)
-    shots = shot_payloads(env)
+    shots = kicker_payloads(env)
     env.close()
     return mixture_payload("grid-nash-kicker", shots, [gv.kicker_mix[s.label] for s in shots])
 

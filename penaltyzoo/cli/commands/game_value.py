@@ -3,9 +3,12 @@ learning (``V_grid``), its mixtures and pure strategies, and its checks; writes
 ``docs/scenarios.md`` and ``docs/scenarios.json`` (:mod:`penaltyzoo.league.game_value`).
 
     penaltyzoo game-value configs/league.toml configs/league-small.toml
+    penaltyzoo game-value --scenario watching --out docs/watching.md
 
-Configs that play the same game (the same physics and rules; they may differ in what the keeper
-learns from: observation and reward) share one measurement.  The measurements are kept in
+``--scenario NAME`` measures a registered scenario's game without a league config (it has no
+league learner, so no trained-keeper check).  Configs that play the same game (the same
+physics and rules; they may differ in what the keeper learns from: observation and reward)
+share one measurement.  The measurements are kept in
 ``--runs`` (default ``runs/game-value``), so the command resumes where it stopped.
 """
 
@@ -21,6 +24,7 @@ from penaltyzoo.analysis.report_kit import bullets, heading, paragraph, render_m
 from penaltyzoo.cli.common import command_line
 from penaltyzoo.core.files import atomic_write_json, atomic_write_text
 from penaltyzoo.core.provenance import header_lines, provenance
+from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.backends import make_backend
 from penaltyzoo.league.config import load_league_config
 from penaltyzoo.league.game_solution import GameValue
@@ -36,7 +40,9 @@ INTRO = ("Each scenario's game measured without learning: scripted keepers (run-
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("configs", nargs="+", type=Path, help="league TOMLs")
+    p.add_argument("configs", nargs="*", type=Path, help="league TOMLs")
+    p.add_argument("--scenario", action="append", default=[], metavar="NAME",
+                   help="a registered scenario to measure without a config (repeatable)")
     p.add_argument("--half-width", type=float, default=0.015,
                    help="each cell's 95%% Wilson half-width to reach (default 0.015)")
     p.add_argument("--pilot", type=int, default=300, help="first round's trials per cell")
@@ -58,8 +64,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true")
 
 
-def _games(paths: list[Path]) -> dict[str, dict[str, Any]]:
-    """The configs grouped by the game they play, named by scenario."""
+def _games(paths: list[Path], scenarios: list[str] = ()) -> dict[str, dict[str, Any]]:
+    """The configs grouped by the game they play, named by scenario; then each scenario of
+    ``scenarios`` not played by one of them."""
     games: dict[str, dict[str, Any]] = {}
     for path in paths:
         cfg = load_league_config(path)
@@ -74,6 +81,12 @@ def _games(paths: list[Path]) -> dict[str, dict[str, Any]]:
         if entry["learner"] is None and learner is not None:
             entry["learner"] = {"spec": learner.spec, "args": dict(learner.args), "env": env,
                                 "config": str(path)}
+    for name in scenarios:
+        game = game_of(scenario_env(name))
+        if games.get(name, {}).get("game", game) != game:
+            raise ValueError(f"scenario {name!r} and a config named after it play different "
+                             "games")
+        games.setdefault(name, {"game": game, "configs": [], "learner": None})
     return games
 
 
@@ -109,7 +122,9 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
 
 def run(args: argparse.Namespace) -> int:
     """Measure every config's game, print the headline, write the markdown and the JSON."""
-    games = _games(list(args.configs))
+    if not args.configs and not args.scenario:
+        raise ValueError("game-value needs league configs or --scenario NAME")
+    games = _games(list(args.configs), list(args.scenario))
     measured: dict[str, GameValue] = {}
     with make_backend(args.backend, args.workers) as backend:
         for name, entry in games.items():
