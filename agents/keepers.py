@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.kickers import MixtureKicker
 from penaltyzoo.envs.actions import CATCH, DASH
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 from penaltyzoo.sim import catch
@@ -147,3 +148,10 @@ class GuessingKeeper(BaseAgent):
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
         self.base.end_trial(record)
+
+
+class MixtureKeeper(MixtureKicker):
+    """A weighted mix of other keepers, one drawn per trial (``components`` as the mixture
+    kicker's): a matrix game's mixed keeper, e.g. ``V_grid``'s Nash mixture of plans."""
+
+    role = "keeper"

@@ -179,7 +179,7 @@ class MixtureKicker(BaseAgent):
             weight = float(comp.pop("weight", 1.0))
             if weight < 0:
                 raise ValueError(f"mixture component {i}: weight must be >= 0, got {weight}")
-            self.members.append(make_agent(comp.pop("spec"), "kicker", **comp))
+            self.members.append(make_agent(comp.pop("spec"), self.role, **comp))
             weights.append(weight)
         total = sum(weights)
         if total <= 0:

@@ -30,6 +30,18 @@ ARGUMENT = (
     "moving at the kick) and with a DQN keeper trained from scratch against that kicker.")
 
 
+WATCHING_ARGUMENT = (
+    "Here the kicker may wait, so neither side's grid is all its play. The keeper's is as in "
+    "a blind run-up: the keeper sees nothing that depends on the kicker's choice until the "
+    "ball is struck (the kicker's waits show nothing), so its plans span what it can do, and "
+    "the oracle's reaction is the limit after. The kicker's grid is its timed strategies, not "
+    "every rule from what it sees to when and where it shoots, so `V_grid` may overstate what "
+    "the keeper guarantees. The checks below test both sides: the finer family of keeper "
+    "plans against the grid's Nash kicker, and a learning kicker that watches (`watcher`), "
+    "trained from scratch against the grid's Nash keeper, which should not score much more "
+    "than `1 - V_grid` against it.")
+
+
 def _mix(weights: Mapping[str, float]) -> str:
     return ", ".join(f"{k} {pct(w)}" for k, w in sorted(weights.items(), key=lambda kv: -kv[1])
                      if w > 1e-3)
@@ -61,6 +73,15 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
                      f"{label}, played again on fresh seeds ({n} trials), saves "
                      f"{interval(saves / n, lo, hi, '%')}, "
                      f"{pct(saves / n - gv.value, 1, ' pp', '+')} against `V_grid`")
+    watcher = checks.get("watcher")
+    if watcher:
+        e = watcher["eval"]
+        lo, hi = wilson_interval(e["saves"], e["trials"])
+        rate = e["saves"] / e["trials"]
+        lines.append(f"a {watcher['kicker']} kicker trained from scratch against the grid's "
+                     f"Nash keeper for {watcher['train_trials']} trials, then {e['trials']} "
+                     f"greedy trials: the keeper saves {interval(rate, lo, hi, '%')}, "
+                     f"{pct(rate - gv.value, 1, ' pp', '+')} against `V_grid`")
     dqn = checks.get("dqn")
     if dqn:
         e = dqn["eval"]
@@ -107,12 +128,15 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
              "neither side has a pure best strategy (both gaps' intervals above 0)" if gv.mixed
              else "one side's best pure strategy is within the interval of the value: the game "
                   "is not clearly mixed"]
-    blocks = head + [bullets(facts), paragraph("Save rates (%), keeper x shot (`[aim, power]`), "
-                                               "with each side's Nash weights:"),
+    column = "kicker" if gv.env.get("kicker_may_wait") else "shot"
+    blocks = head + [bullets(facts), paragraph(f"Save rates (%), keeper x {column} "
+                                               "(`[aim, power]`), with each side's Nash "
+                                               "weights:"),
                      table(matrix_frame(gv))]
     lines = _check_lines(gv.checks, gv)
     if lines:
-        blocks += [paragraph(ARGUMENT), bullets(lines)]
+        argument = WATCHING_ARGUMENT if gv.env.get("kicker_may_wait") else ARGUMENT
+        blocks += [paragraph(argument), bullets(lines)]
     return blocks
 
 

@@ -100,14 +100,16 @@ def train_task(task: Task) -> Trained:
 
 def train_keeper(env_kwargs: Mapping[str, Any], keeper: AgentPayload, opponent: AgentPayload,
                  trials: int, seeds: Callable[[int], int], backend: Backend | None,
-                 stretch: int = 5000) -> Trained:
-    """Train ``keeper`` from its payload against ``opponent`` for ``trials`` trials, in
-    stretches of ``stretch`` trials whose seeds are ``seeds(k)``; one task, on one worker."""
+                 stretch: int = 5000, role: str = "keeper") -> Trained:
+    """Train ``keeper`` (an agent of ``role``: a keeper unless told) from its payload against
+    ``opponent`` for ``trials`` trials, in stretches of ``stretch`` trials whose seeds are
+    ``seeds(k)``; one task, on one worker.  A learning kicker's curve counts the keeper's
+    saves all the same."""
     if trials < 1:
         raise ValueError(f"training trials must be at least 1, got {trials!r}")
     sizes = [min(stretch, trials - s) for s in range(0, trials, stretch)]
     plans = tuple(MatchPlan(k, opponent, seeds(k), n) for k, n in enumerate(sizes))
-    task = Task(f"train/{keeper.label}", dict(env_kwargs), "keeper", keeper, True, plans)
+    task = Task(f"train/{keeper.label}", dict(env_kwargs), role, keeper, True, plans)
     return (backend or SerialBackend()).map(train_task, [task])[0]
 
 

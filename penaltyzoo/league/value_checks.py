@@ -5,12 +5,17 @@ holds the keeper's best play.
 * :func:`late_plans`: the finer family of plans that dash in the *last* cycles of the run-up,
   so that the keeper is still moving when the ball is struck;
 * :func:`trained_keeper`: a learning keeper (the league's DQN) trained from scratch against the
-  grid's Nash kicker, then evaluated greedy against it.
+  grid's Nash kicker, then evaluated greedy against it;
+* :func:`trained_kicker`: the other side, for a game whose kicker may wait (its grid holds only
+  the timed strategies of ``agents.timed``): a learning kicker that watches (``watcher``)
+  trained from scratch against the grid's Nash keeper, which should not score much more than
+  ``1 - V_grid`` against it if the grid holds the kicker's best play.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 from penaltyzoo.core.seeds import derive_seed
@@ -23,7 +28,7 @@ from penaltyzoo.league.game_value import (
     mixture_payload,
     plan_payloads,
 )
-from penaltyzoo.league.measure import Cell, learned_response, play_cells
+from penaltyzoo.league.measure import Cell, learned_response, play_cells, train_keeper
 from penaltyzoo.league.tasks import AgentPayload
 
 
@@ -33,6 +38,16 @@ def grid_nash_kicker(gv: GameValue) -> AgentPayload:
     shots = kicker_payloads(env)
     env.close()
     return mixture_payload("grid-nash-kicker", shots, [gv.kicker_mix[s.label] for s in shots])
+
+
+def grid_nash_keeper(gv: GameValue) -> AgentPayload:
+    """The grid's Nash keeper: one plan (or the oracle) per trial, drawn by its Nash weight."""
+    env = raw_env(**gv.env)
+    plans = {p.label: p for p in plan_payloads(env)}
+    env.close()
+    comps = [{"spec": plans[k].spec, **dict(plans[k].args), "weight": float(w)}
+             for k, w in gv.keeper_mix.items() if w > 1e-9]
+    return AgentPayload("grid-nash-keeper", "mixture", {"components": comps}, None)
 
 
 def late_plans(gv: GameValue, trials: int, backend: Backend | None = None) -> dict[str, Any]:
@@ -68,3 +83,22 @@ def trained_keeper(gv: GameValue, env_kwargs: Mapping[str, Any], spec: str,
     out["observation"] = env_kwargs.get("keeper_observation", "thesis")
     out["settings"] = settings
     return out
+
+
+def trained_kicker(gv: GameValue, env_kwargs: Mapping[str, Any], train_trials: int,
+                   eval_trials: int, spec: str = "watcher", backend: Backend | None = None
+                   ) -> dict[str, Any]:
+    """A kicker of ``spec`` trained from scratch in ``env_kwargs`` (the game, with the
+    observation it learns from: the scenario's) against the grid's Nash keeper, then frozen and
+    evaluated against it on fresh seeds: the keeper's counts, as :func:`trained_keeper`'s."""
+    seed = derive_seed(gv.seed, "game-value", gv.name, "trained kicker")
+    kicker = AgentPayload(f"fresh-{spec}", spec, {}, None, derive_seed(seed, "setup"))
+    keeper = grid_nash_keeper(gv)
+    trained = train_keeper(env_kwargs, kicker, keeper, train_trials,
+                           lambda k: derive_seed(seed, "train", k), backend, role="kicker")
+    frozen = replace(kicker, label=f"{kicker.label}-trained", checkpoint=trained.checkpoint)
+    (counts,) = play_cells(env_kwargs, [Cell(keeper, frozen, eval_trials,
+                                             derive_seed(seed, "eval"))], backend)
+    return {"kicker": spec, "train_trials": train_trials, "seed": seed,
+            "curve": [[c.trials, c.saves] for c in trained.curve],
+            "eval": {"trials": counts.trials, "saves": counts.saves, "misses": counts.misses}}

@@ -30,7 +30,7 @@ from penaltyzoo.league.config import load_league_config
 from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.game_value import game_of, measure_game_value
 from penaltyzoo.league.game_value_report import game_value_blocks
-from penaltyzoo.league.value_checks import late_plans, trained_keeper
+from penaltyzoo.league.value_checks import late_plans, trained_keeper, trained_kicker
 
 INTRO = ("Each scenario's game measured without learning: scripted keepers (run-up plans, "
          "then the oracle) against every pure shot, solved as a matrix game "
@@ -54,6 +54,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dqn-trials", type=int, default=100_000,
                    help="training budget of the DQN check (0: skip)")
     p.add_argument("--dqn-eval-trials", type=int, default=4000)
+    p.add_argument("--watcher-trials", type=int, default=50_000,
+                   help="training budget of the watching kicker's check, in a game whose "
+                        "kicker may wait (0: skip)")
+    p.add_argument("--watcher-eval-trials", type=int, default=4000)
     p.add_argument("--no-mirror", action="store_true",
                    help="measure a cell and its mirror image apart")
     p.add_argument("--runs", type=Path, default=Path("runs/game-value"))
@@ -86,7 +90,8 @@ def _games(paths: list[Path], scenarios: list[str] = ()) -> dict[str, dict[str, 
         if games.get(name, {}).get("game", game) != game:
             raise ValueError(f"scenario {name!r} and a config named after it play different "
                              "games")
-        games.setdefault(name, {"game": game, "configs": [], "learner": None})
+        entry = games.setdefault(name, {"game": game, "configs": [], "learner": None})
+        entry["env"] = scenario_env(name)          # with what its learners observe
     return games
 
 
@@ -108,6 +113,13 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
     if args.late_trials > 0:
         gv.checks["late"] = _cached(store / f"late-{args.late_trials}.json",
                                     lambda: late_plans(gv, args.late_trials, backend))
+    if args.watcher_trials > 0 and entry["game"].get("kicker_may_wait"):
+        env = entry.get("env") or entry["game"]
+        tag = hashlib.sha1(json.dumps(env, sort_keys=True).encode()).hexdigest()[:8]
+        gv.checks["watcher"] = _cached(
+            store / f"watcher-{tag}-{args.watcher_trials}-{args.watcher_eval_trials}.json",
+            lambda: trained_kicker(gv, env, args.watcher_trials, args.watcher_eval_trials,
+                                   backend=backend))
     learner = entry["learner"]
     if args.dqn_trials > 0 and learner is not None:
         tag = hashlib.sha1(json.dumps(learner, sort_keys=True, default=str).encode()
