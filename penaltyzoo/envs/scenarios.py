@@ -41,7 +41,9 @@ keeper-dependent kicker of Chiappori, Levitt and Groseclose 2002, who found kick
 kicker that waits long gives the keeper the run-up, one that shoots early gives it none but
 sees nothing.  The scripted kickers that play it are ``agents.timed`` (a shot at a fixed
 cycle; a wait until the keeper moves, then the side away from it), and the learning one
-``agents.watcher``.
+``agents.watcher``.  ``docs/watching.md`` (``penaltyzoo game-value --scenario watching``)
+measures its game: the plan grid against the kicker's timed strategies
+(:mod:`penaltyzoo.league.timed_grid`).
 
 The scripted keepers that move during the run-up are ``guess`` (``agents.keepers.GuessingKeeper``:
 an oracle shown a phantom shot at ``guess_y`` before the ball moves) and ``plan``
