@@ -114,7 +114,7 @@ def test_a_small_measurement_has_the_structure_of_the_real_one(small_value):
     assert gv.rounds >= 2 and len(np.unique(gv.n)) > 1
     # a mirror pair was played once: the trials are the saved counts', about half the matrix's
     saved = json.loads((small_value[1] / "counts.json").read_text())
-    assert gv.trials == sum(saved["n"]) < gv.n.sum()
+    assert gv.trials == sum(c[1] for c in saved["cells"].values()) < gv.n.sum()
     assert GameValue.from_dict(json.loads(json.dumps(gv.to_dict()))).to_dict() == gv.to_dict()
     assert game_value_blocks(gv, ["configs/x.toml"])[0].text.startswith("`small`")
 
@@ -134,3 +134,37 @@ def test_a_measurement_resumes_from_its_saved_counts(small_value, tmp_path):
     assert np.array_equal(resumed.saves, gv.saves) and np.array_equal(resumed.n, gv.n)
     with pytest.raises(ValueError, match="holds another measurement"):
         measure_game_value(SMALL, "small", seed=1, pilot=20, half_width=0.2, store=store)
+
+
+def test_a_grid_that_grows_resumes_from_the_cells_it_shares(small_value, tmp_path):
+    gv, store = small_value
+    # the hold grid's cells, then the late plans: as one uninterrupted measurement of both
+    grown = tmp_path / "grown"
+    grown.mkdir()
+    (grown / "counts.json").write_text((store / "counts.json").read_text())
+    kwargs = {"pilot": 20, "half_width": 0.2, "max_trials": 60, "max_rounds": 3, "draws": 40,
+              "progress": False, "family": "both"}
+    resumed = measure_game_value(SMALL, "small", store=grown, **kwargs)
+    whole = measure_game_value(SMALL, "small", store=tmp_path / "whole", **kwargs)
+    assert resumed.keepers == whole.keepers and len(whole.keepers) > len(gv.keepers)
+    assert np.array_equal(resumed.n, whole.n) and np.array_equal(resumed.saves, whole.saves)
+    rows = [whole.keepers.index(k) for k in gv.keepers]
+    assert np.array_equal(whole.n[rows], gv.n)        # the shared cells: the same counts
+    # and the hold grid still reads its own cells from the grown folder
+    again = measure_game_value(SMALL, "small", store=grown, **{**kwargs, "family": "hold"})
+    assert np.array_equal(again.n, gv.n)
+
+
+def test_counts_of_the_first_format_are_read_for_the_same_grid(small_value, tmp_path):
+    gv, store = small_value
+    saved = json.loads((store / "counts.json").read_text())
+    keys = list(saved["cells"])
+    old = {"identity": {**saved["identity"], "family": "hold", "keepers": gv.keepers,
+                        "kickers": gv.kickers},
+           "rounds": gv.rounds, **{f: [saved["cells"][k][i] for k in keys]
+                                   for i, f in ((1, "n"), (2, "saves"), (3, "misses"))}}
+    (tmp_path / "counts.json").write_text(json.dumps(old))
+    again = measure_game_value(SMALL, "small", pilot=20, half_width=0.2, max_trials=60,
+                               max_rounds=3, draws=40, store=tmp_path, progress=False)
+    assert np.array_equal(again.n, gv.n) and again.value == gv.value
+    assert "cells" in json.loads((tmp_path / "counts.json").read_text())

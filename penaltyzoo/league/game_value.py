@@ -34,18 +34,17 @@ from typing import Any
 import numpy as np
 from tqdm.auto import tqdm
 
-from penaltyzoo.analysis.equilibrium import half_widths, trials_for_half_width
-from penaltyzoo.core.files import atomic_write_json
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import DASH, plan_label, shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.backends import Backend
+from penaltyzoo.league.cell_counts import CellCounts, cell_key
 from penaltyzoo.league.game_solution import GameValue, solve_game
 from penaltyzoo.league.measure import Cell, play_cells
 from penaltyzoo.league.tasks import AgentPayload
 from penaltyzoo.league.timed_grid import mirror_kickers, shots, timed_payloads
 
-FAMILIES = ("hold", "late")
+FAMILIES = ("hold", "late", "both")
 ORACLE = AgentPayload("oracle", "oracle", {}, None)
 # env options that change only what a learning keeper sees and is rewarded with: scripted
 # players ignore them, so they are not part of the game
@@ -66,9 +65,15 @@ def blind_cycles(env: raw_env) -> int:
 def plan_payloads(env: raw_env, family: str = "hold") -> list[AgentPayload]:
     """The oracle, then every dash of the keeper's set held for 1..``blind_cycles`` cycles:
     from the first cycle (``hold``: the keeper stands displaced at the kick) or ending at the
-    kick (``late``: it is still moving when the ball is struck)."""
+    kick (``late``: it is still moving when the ball is struck); ``both``: the ``hold`` plans,
+    then the ``late`` ones not among them (a kicker that watches sees a late dash late, or,
+    in the kick's own cycle, not at all)."""
     if family not in FAMILIES:
         raise ValueError(f"unknown plan family {family!r}; valid: {', '.join(FAMILIES)}")
+    if family == "both":
+        hold = plan_payloads(env, "hold")
+        labels = {p.label for p in hold}
+        return hold + [p for p in plan_payloads(env, "late") if p.label not in labels]
     blind = blind_cycles(env)
     out = [ORACLE]
     for i, action in enumerate(env.unwrapped.keeper_action_table):
@@ -145,50 +150,16 @@ def cell_index(rows: int, cols: int, mirror_rows: Sequence[int] | None,
     return index, measured
 
 
-class _Tally:
-    """The counts of the measured cells, saved after each round."""
-
-    def __init__(self, size: int, identity: dict[str, Any], store: Path | None) -> None:
-        self.n = np.zeros(size, dtype=np.int64)
-        self.saves = np.zeros(size, dtype=np.int64)
-        self.misses = np.zeros(size, dtype=np.int64)
-        self.rounds = 0
-        self.identity, self.path = identity, (store / "counts.json" if store else None)
-        if self.path is not None and self.path.is_file():
-            saved = json.loads(self.path.read_text(encoding="utf-8"))
-            if saved.get("identity") != json.loads(json.dumps(identity)):
-                raise ValueError(f"{self.path} holds another measurement (scenario, seed or "
-                                 "grid differ); choose another folder")
-            self.rounds = int(saved["rounds"])
-            for name in ("n", "saves", "misses"):
-                setattr(self, name, np.asarray(saved[name], dtype=np.int64))
-
-    def save(self) -> None:
-        if self.path is not None:
-            atomic_write_json(self.path, {"identity": self.identity, "rounds": self.rounds,
-                                          "n": self.n.tolist(), "saves": self.saves.tolist(),
-                                          "misses": self.misses.tolist()})
-
-
-def _wanted(tally: _Tally, half_width: float, pilot: int, max_trials: int) -> np.ndarray:
-    """Trials to add to each measured cell in the next round (0: it is done)."""
-    if tally.rounds == 0:
-        return np.full(tally.n.shape, pilot, dtype=np.int64)
-    wide = half_widths(tally.saves, tally.n) > half_width
-    # 5% over the estimate, so that a cell rarely needs a third round
-    need = np.ceil(1.05 * trials_for_half_width(tally.saves, tally.n, half_width))
-    target = np.minimum(need.astype(np.int64), max_trials)
-    return np.where(wide, np.maximum(target - tally.n, 0), 0)
-
-
-def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: _Tally,
+def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: CellCounts,
                 add: np.ndarray, cells: Sequence[tuple[int, int]],
                 keepers: Sequence[AgentPayload], kickers: Sequence[AgentPayload],
                 backend: Backend | None, progress: bool | None) -> None:
     todo = [k for k in range(len(cells)) if add[k] > 0]
+    # each cell's seed from the rounds it has played (cell_counts: what an uninterrupted
+    # measurement gives it, in a grid that grew too)
     plan = [Cell(keepers[cells[k][0]], kickers[cells[k][1]], int(add[k]),
                  derive_seed(seed, "game-value", name, keepers[cells[k][0]].label,
-                             kickers[cells[k][1]].label, tally.rounds)) for k in todo]
+                             kickers[cells[k][1]].label, int(tally.played[k]))) for k in todo]
     with tqdm(total=int(add.sum()), desc=f"{name} round {tally.rounds + 1}", unit="trial",
               disable=None if progress else True, leave=False) as bar:
         counts = play_cells(env_kwargs, plan, backend, bar.update)
@@ -196,7 +167,7 @@ def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: _Tal
         tally.n[k] += c.trials
         tally.saves[k] += c.saves
         tally.misses[k] += c.misses
-    tally.rounds += 1
+        tally.played[k] += 1
     tally.save()
 
 
@@ -222,9 +193,13 @@ def measure_game_value(env_kwargs: Mapping[str, Any], name: str, *, seed: int = 
     folder = Path(store) if store is not None else None
     if folder is not None:
         folder.mkdir(parents=True, exist_ok=True)
-    tally = _Tally(len(cells), identity, folder)
-    while tally.rounds < max_rounds:
-        add = _wanted(tally, half_width, pilot, max_trials)
+    twins = mirrors if mirror else ([*range(len(keepers))], [*range(len(kickers))])
+    keys = [cell_key(keepers[i].label, kickers[j].label) for i, j in cells]
+    twin_keys = [cell_key(keepers[twins[0][i]].label, kickers[twins[1][j]].label)
+                 for i, j in cells]
+    tally = CellCounts(keys, twin_keys, identity, folder)
+    while True:
+        add = tally.wanted(half_width, pilot, max_trials, max_rounds)
         if not add.any():
             break
         _play_round(env_kwargs, name, seed, tally, add, cells, keepers, kickers, backend,

@@ -103,12 +103,15 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
     """Blocks for one measured game: the value, the mixtures, the pure strategies, the matrix,
     and the checks of the value."""
     lo, hi = gv.value_interval
+    blind = gv.env.get("run_up_cycles", 0) + 1
+    late = (f" or for the last 1 to {blind - 1} of them (`@start`)"
+            if any("@" in k for k in gv.keepers) else "")
     used = f" (used by {', '.join(f'`{c}`' for c in configs)})" if configs else ""
     head = [heading(level, f"`{gv.name}`{used}"),
             paragraph(f"`V_grid` = **{interval(gv.value, lo, hi, '%')}**: the value of the "
                       f"matrix game of {len(gv.keepers)} scripted keepers (the oracle, and each "
-                      f"dash held for 1 to {gv.env.get('run_up_cycles', 0) + 1} cycles from the "
-                      f"start of the run-up, then the oracle) against "
+                      f"dash held for 1 to {blind} cycles from the start of the run-up"
+                      f"{late}, then the oracle) against "
                       f"{describe(len(gv.kickers), gv.env)}; {gv.trials} trials in {gv.rounds} "
                       f"rounds, each cell played "
                       f"until its 95% Wilson interval's half-width was at most "

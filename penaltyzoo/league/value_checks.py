@@ -50,14 +50,17 @@ def grid_nash_keeper(gv: GameValue) -> AgentPayload:
     return AgentPayload("grid-nash-keeper", "mixture", {"components": comps}, None)
 
 
-def late_plans(gv: GameValue, trials: int, backend: Backend | None = None) -> dict[str, Any]:
+def late_plans(gv: GameValue, trials: int, backend: Backend | None = None
+               ) -> dict[str, Any] | None:
     """Every plan of the ``late`` family not already in the grid against the grid's Nash
     kicker, ``trials`` trials each, and the best of them again, ``2 * trials`` on fresh
-    seeds."""
+    seeds; None if the grid holds them all (family ``both``)."""
     env = raw_env(**gv.env)
     plans = [p for p in plan_payloads(env, "late") if p.label not in gv.keepers]
     blind = blind_cycles(env)
     env.close()
+    if not plans:
+        return None
     kicker = grid_nash_kicker(gv)
     cells = [Cell(p, kicker, trials, derive_seed(gv.seed, "game-value", gv.name, "late",
                                                  p.label)) for p in plans]

@@ -28,7 +28,7 @@ from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.backends import make_backend
 from penaltyzoo.league.config import load_league_config
 from penaltyzoo.league.game_solution import GameValue
-from penaltyzoo.league.game_value import game_of, measure_game_value
+from penaltyzoo.league.game_value import FAMILIES, game_of, measure_game_value
 from penaltyzoo.league.game_value_report import game_value_blocks
 from penaltyzoo.league.value_checks import late_plans, trained_keeper, trained_kicker
 
@@ -58,6 +58,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="training budget of the watching kicker's check, in a game whose "
                         "kicker may wait (0: skip)")
     p.add_argument("--watcher-eval-trials", type=int, default=4000)
+    p.add_argument("--family", choices=FAMILIES, default="hold",
+                   help="the keeper's plans: dashes from the start of the run-up (hold, the "
+                        "default), ending at the kick (late), or both")
     p.add_argument("--no-mirror", action="store_true",
                    help="measure a cell and its mirror image apart")
     p.add_argument("--runs", type=Path, default=Path("runs/game-value"))
@@ -108,16 +111,20 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
     store = args.runs / f"{name}-{key}"
     gv = measure_game_value(entry["game"], name, seed=args.seed, half_width=args.half_width,
                             pilot=args.pilot, max_trials=args.max_trials,
-                            mirror=not args.no_mirror, draws=args.draws, backend=backend,
+                            mirror=not args.no_mirror, family=args.family,
+                            draws=args.draws, backend=backend,
                             store=store, progress=False if args.no_progress else None)
+    # the checks play against the grid's Nash mixtures, which depend on its plans
+    grid = "" if args.family == "hold" else f"{args.family}-"
     if args.late_trials > 0:
-        gv.checks["late"] = _cached(store / f"late-{args.late_trials}.json",
+        gv.checks["late"] = _cached(store / f"late-{grid}{args.late_trials}.json",
                                     lambda: late_plans(gv, args.late_trials, backend))
     if args.watcher_trials > 0 and entry["game"].get("kicker_may_wait"):
         env = entry.get("env") or entry["game"]
         tag = hashlib.sha1(json.dumps(env, sort_keys=True).encode()).hexdigest()[:8]
         gv.checks["watcher"] = _cached(
-            store / f"watcher-{tag}-{args.watcher_trials}-{args.watcher_eval_trials}.json",
+            store / f"watcher-{grid}{tag}-{args.watcher_trials}-"
+                    f"{args.watcher_eval_trials}.json",
             lambda: trained_kicker(gv, env, args.watcher_trials, args.watcher_eval_trials,
                                    backend=backend))
     learner = entry["learner"]
@@ -125,7 +132,7 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
         tag = hashlib.sha1(json.dumps(learner, sort_keys=True, default=str).encode()
                            ).hexdigest()[:8]
         gv.checks["dqn"] = _cached(
-            store / f"dqn-{tag}-{args.dqn_trials}-{args.dqn_eval_trials}.json",
+            store / f"dqn-{grid}{tag}-{args.dqn_trials}-{args.dqn_eval_trials}.json",
             lambda: trained_keeper(gv, learner["env"], learner["spec"], learner["args"],
                                    args.dqn_trials, args.dqn_eval_trials, learner["config"],
                                    backend))
