@@ -114,6 +114,16 @@ def test_the_watching_kickers_check_trains_against_the_grids_nash_keeper(small_v
     assert 0 <= out["eval"]["saves"] <= 100
 
 
+def test_the_grids_nash_keeper_may_hold_late_plans(tmp_path):
+    gv = measure_game_value(SMALL, "small-both", pilot=10, half_width=0.3, max_trials=10,
+                            max_rounds=1, draws=10, family="both", store=tmp_path,
+                            progress=False)
+    gv.keeper_mix = {k: float("@" in k) for k in gv.keepers}
+    gv.keeper_mix = {k: w / sum(gv.keeper_mix.values()) for k, w in gv.keeper_mix.items()}
+    keeper = grid_nash_keeper(gv)
+    assert {c["start"] for c in keeper.args["components"]} == {1}
+
+
 def test_game_value_measures_a_scenario_without_a_config():
     games = _games([], ["watching"])
     assert list(games) == ["watching"] and games["watching"]["configs"] == []

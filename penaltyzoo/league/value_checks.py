@@ -43,7 +43,7 @@ def grid_nash_kicker(gv: GameValue) -> AgentPayload:
 def grid_nash_keeper(gv: GameValue) -> AgentPayload:
     """The grid's Nash keeper: one plan (or the oracle) per trial, drawn by its Nash weight."""
     env = raw_env(**gv.env)
-    plans = {p.label: p for p in plan_payloads(env)}
+    plans = {p.label: p for p in plan_payloads(env, "both")}      # every family's plans
     env.close()
     comps = [{"spec": plans[k].spec, **dict(plans[k].args), "weight": float(w)}
              for k, w in gv.keeper_mix.items() if w > 1e-9]
