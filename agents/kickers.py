@@ -15,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 
 from penaltyzoo.envs.inputs import BOX_TOLERANCE
+from penaltyzoo.envs.timing import WAIT
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
 
 
@@ -30,7 +31,8 @@ def _pair(value: Sequence[float], name: str) -> tuple[float, float]:
     return lo, hi
 
 
-def _power(power: float) -> float:
+def checked_power(power: float) -> float:
+    """A scripted kicker's shot power, checked: in (0, 100]."""
     if not 0.0 < float(power) <= 100.0:
         raise ValueError(f"power must be in (0, 100], got {power!r}")
     return float(power)
@@ -66,8 +68,11 @@ class ScriptedKicker(BaseAgent):
         """The action for a shot in the env's kicker action set."""
         space = self.context.action_space
         if isinstance(space, gym.spaces.Discrete):
-            table = np.asarray([(a.angle, a.power) for a in self.context.kicker_actions])
+            actions = self.context.kicker_actions
+            table = np.asarray([(a.angle, a.power) for a in actions])
             cost = np.abs(table[:, 0] - angle_deg) + 1e-3 * np.abs(table[:, 1] - power)
+            # the wait (a kicker that may wait: the table's last entry) is not a shot
+            cost[[a.kind == WAIT.kind for a in actions]] = np.inf
             return int(np.argmin(cost))
         angle = float(np.clip(angle_deg, space.low[0], space.high[0]))
         return np.array([angle, min(power, float(space.high[1]))], dtype=np.float32)
@@ -83,7 +88,7 @@ class SpreadKicker(ScriptedKicker):
                  offset: float = 0.0, whole_degrees: bool = True) -> None:
         super().__init__()
         self.angle_range = _pair(angle_range, "angle_range")
-        self.power = _power(power)
+        self.power = checked_power(power)
         self.offset = float(offset)
         self.whole_degrees = bool(whole_degrees)
         lo, hi = self.angle_range
@@ -121,7 +126,7 @@ class CornerKicker(ScriptedKicker):
         self.angle_range = _pair(angle_range, "angle_range")
         if self.angle_range[0] < 0:
             raise ValueError("corner angle_range holds magnitudes: both ends must be >= 0")
-        self.power = _power(power)
+        self.power = checked_power(power)
         self.name = f"corner[{side},{self.probability:g}]"
 
     def choose(self) -> tuple[float, float]:
@@ -141,7 +146,7 @@ class FixedKicker(ScriptedKicker):
 
     def __init__(self, angle: float = 0.0, power: float = 40.0) -> None:
         super().__init__()
-        self.angle, self.power = float(angle), _power(power)
+        self.angle, self.power = float(angle), checked_power(power)
         self.name = f"fixed[{self.angle:g}]"
 
     def choose(self) -> tuple[float, float]:
@@ -152,7 +157,8 @@ class FixedKicker(ScriptedKicker):
 
 
 class MixtureKicker(BaseAgent):
-    """A weighted mix of other kickers, one drawn per trial.
+    """A weighted mix of other kickers, one drawn per trial (at its first action: a kicker that
+    may wait acts again in the same trial, with the same member).
 
     ``components``: a list of ``{"spec": name-or-module:Class, "weight": w, **kwargs}``.
     """
@@ -173,7 +179,7 @@ class MixtureKicker(BaseAgent):
             weight = float(comp.pop("weight", 1.0))
             if weight < 0:
                 raise ValueError(f"mixture component {i}: weight must be >= 0, got {weight}")
-            self.members.append(make_agent(comp.pop("spec"), "kicker", **comp))
+            self.members.append(make_agent(comp.pop("spec"), self.role, **comp))
             weights.append(weight)
         total = sum(weights)
         if total <= 0:
@@ -181,7 +187,7 @@ class MixtureKicker(BaseAgent):
         self.weights = np.asarray(weights) / total
         self.name = "mixture[" + ",".join(
             f"{m.name}:{w:.2g}" for m, w in zip(self.members, self.weights, strict=True)) + "]"
-        self.current = 0
+        self.current: int | None = None      # this trial's member, drawn at its first action
 
     def setup(self, context: AgentContext) -> None:
         super().setup(context)
@@ -189,8 +195,11 @@ class MixtureKicker(BaseAgent):
             member.setup(AgentContext(**{**context.__dict__, "seed": context.seed * 1000 + i + 1}))
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> Any:
-        self.current = int(self.rng.choice(len(self.members), p=self.weights))
+        if self.current is None:
+            self.current = int(self.rng.choice(len(self.members), p=self.weights))
         return self.members[self.current].act(observation, info)
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
-        self.members[self.current].end_trial(record)
+        if self.current is not None:
+            self.members[self.current].end_trial(record)
+        self.current = None

@@ -15,6 +15,7 @@ import pandas as pd
 from penaltyzoo.analysis.report_kit import Block, bullets, heading, interval, paragraph, pct, table
 from penaltyzoo.analysis.stats import wilson_interval
 from penaltyzoo.league.game_solution import GameValue
+from penaltyzoo.league.timed_grid import describe
 
 ARGUMENT = (
     "Why no keeper can do much better than `V_grid`: until the ball is struck the keeper sees "
@@ -27,6 +28,18 @@ ARGUMENT = (
     "game's value, and against the grid's Nash kicker no keeper should save much more than "
     "`V_grid`: the checks below test that with a finer family of plans (dashing late, still "
     "moving at the kick) and with a DQN keeper trained from scratch against that kicker.")
+
+
+WATCHING_ARGUMENT = (
+    "Here the kicker may wait, so neither side's grid is all its play. The keeper's is as in "
+    "a blind run-up: the keeper sees nothing that depends on the kicker's choice until the "
+    "ball is struck (the kicker's waits show nothing), so its plans span what it can do, and "
+    "the oracle's reaction is the limit after. The kicker's grid is its timed strategies, not "
+    "every rule from what it sees to when and where it shoots, so `V_grid` may overstate what "
+    "the keeper guarantees. The checks below test both sides: the finer family of keeper "
+    "plans against the grid's Nash kicker, and a learning kicker that watches (`watcher`), "
+    "trained from scratch against the grid's Nash keeper, which should not score much more "
+    "than `1 - V_grid` against it.")
 
 
 def _mix(weights: Mapping[str, float]) -> str:
@@ -60,6 +73,15 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
                      f"{label}, played again on fresh seeds ({n} trials), saves "
                      f"{interval(saves / n, lo, hi, '%')}, "
                      f"{pct(saves / n - gv.value, 1, ' pp', '+')} against `V_grid`")
+    watcher = checks.get("watcher")
+    if watcher:
+        e = watcher["eval"]
+        lo, hi = wilson_interval(e["saves"], e["trials"])
+        rate = e["saves"] / e["trials"]
+        lines.append(f"a {watcher['kicker']} kicker trained from scratch against the grid's "
+                     f"Nash keeper for {watcher['train_trials']} trials, then {e['trials']} "
+                     f"greedy trials: the keeper saves {interval(rate, lo, hi, '%')}, "
+                     f"{pct(rate - gv.value, 1, ' pp', '+')} against `V_grid`")
     dqn = checks.get("dqn")
     if dqn:
         e = dqn["eval"]
@@ -81,13 +103,17 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
     """Blocks for one measured game: the value, the mixtures, the pure strategies, the matrix,
     and the checks of the value."""
     lo, hi = gv.value_interval
+    blind = gv.env.get("run_up_cycles", 0) + 1
+    late = (f" or for the last 1 to {blind - 1} of them (`@start`)"
+            if any("@" in k for k in gv.keepers) else "")
     used = f" (used by {', '.join(f'`{c}`' for c in configs)})" if configs else ""
     head = [heading(level, f"`{gv.name}`{used}"),
             paragraph(f"`V_grid` = **{interval(gv.value, lo, hi, '%')}**: the value of the "
                       f"matrix game of {len(gv.keepers)} scripted keepers (the oracle, and each "
-                      f"dash held for 1 to {gv.env.get('run_up_cycles', 0) + 1} cycles from the "
-                      f"start of the run-up, then the oracle) against the {len(gv.kickers)} "
-                      f"pure shots; {gv.trials} trials in {gv.rounds} rounds, each cell played "
+                      f"dash held for 1 to {blind} cycles from the start of the run-up"
+                      f"{late}, then the oracle) against "
+                      f"{describe(len(gv.kickers), gv.env)}; {gv.trials} trials in {gv.rounds} "
+                      f"rounds, each cell played "
                       f"until its 95% Wilson interval's half-width was at most "
                       f"{pct(gv.half_width, 1, ' points')} (widest: "
                       f"{pct(gv.max_half_width, 2, ' points')}); the interval is the 2.5-97.5 "
@@ -105,12 +131,15 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
              "neither side has a pure best strategy (both gaps' intervals above 0)" if gv.mixed
              else "one side's best pure strategy is within the interval of the value: the game "
                   "is not clearly mixed"]
-    blocks = head + [bullets(facts), paragraph("Save rates (%), keeper x shot (`[aim, power]`), "
-                                               "with each side's Nash weights:"),
+    column = "kicker" if gv.env.get("kicker_may_wait") else "shot"
+    blocks = head + [bullets(facts), paragraph(f"Save rates (%), keeper x {column} "
+                                               "(`[aim, power]`), with each side's Nash "
+                                               "weights:"),
                      table(matrix_frame(gv))]
     lines = _check_lines(gv.checks, gv)
     if lines:
-        blocks += [paragraph(ARGUMENT), bullets(lines)]
+        argument = WATCHING_ARGUMENT if gv.env.get("kicker_may_wait") else ARGUMENT
+        blocks += [paragraph(argument), bullets(lines)]
     return blocks
 
 

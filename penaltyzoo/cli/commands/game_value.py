@@ -3,9 +3,12 @@ learning (``V_grid``), its mixtures and pure strategies, and its checks; writes
 ``docs/scenarios.md`` and ``docs/scenarios.json`` (:mod:`penaltyzoo.league.game_value`).
 
     penaltyzoo game-value configs/league.toml configs/league-small.toml
+    penaltyzoo game-value --scenario watching --out docs/watching.md
 
-Configs that play the same game (the same physics and rules; they may differ in what the keeper
-learns from: observation and reward) share one measurement.  The measurements are kept in
+``--scenario NAME`` measures a registered scenario's game without a league config (it has no
+league learner, so no trained-keeper check).  Configs that play the same game (the same
+physics and rules; they may differ in what the keeper learns from: observation and reward)
+share one measurement.  The measurements are kept in
 ``--runs`` (default ``runs/game-value``), so the command resumes where it stopped.
 """
 
@@ -21,12 +24,13 @@ from penaltyzoo.analysis.report_kit import bullets, heading, paragraph, render_m
 from penaltyzoo.cli.common import command_line
 from penaltyzoo.core.files import atomic_write_json, atomic_write_text
 from penaltyzoo.core.provenance import header_lines, provenance
+from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.backends import make_backend
 from penaltyzoo.league.config import load_league_config
 from penaltyzoo.league.game_solution import GameValue
-from penaltyzoo.league.game_value import game_of, measure_game_value
+from penaltyzoo.league.game_value import FAMILIES, game_of, measure_game_value
 from penaltyzoo.league.game_value_report import game_value_blocks
-from penaltyzoo.league.value_checks import late_plans, trained_keeper
+from penaltyzoo.league.value_checks import late_plans, trained_keeper, trained_kicker
 
 INTRO = ("Each scenario's game measured without learning: scripted keepers (run-up plans, "
          "then the oracle) against every pure shot, solved as a matrix game "
@@ -36,7 +40,9 @@ INTRO = ("Each scenario's game measured without learning: scripted keepers (run-
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("configs", nargs="+", type=Path, help="league TOMLs")
+    p.add_argument("configs", nargs="*", type=Path, help="league TOMLs")
+    p.add_argument("--scenario", action="append", default=[], metavar="NAME",
+                   help="a registered scenario to measure without a config (repeatable)")
     p.add_argument("--half-width", type=float, default=0.015,
                    help="each cell's 95%% Wilson half-width to reach (default 0.015)")
     p.add_argument("--pilot", type=int, default=300, help="first round's trials per cell")
@@ -48,6 +54,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dqn-trials", type=int, default=100_000,
                    help="training budget of the DQN check (0: skip)")
     p.add_argument("--dqn-eval-trials", type=int, default=4000)
+    p.add_argument("--watcher-trials", type=int, default=50_000,
+                   help="training budget of the watching kicker's check, in a game whose "
+                        "kicker may wait (0: skip)")
+    p.add_argument("--watcher-eval-trials", type=int, default=4000)
+    p.add_argument("--family", choices=FAMILIES, default="hold",
+                   help="the keeper's plans: dashes from the start of the run-up (hold, the "
+                        "default), ending at the kick (late), or both")
     p.add_argument("--no-mirror", action="store_true",
                    help="measure a cell and its mirror image apart")
     p.add_argument("--runs", type=Path, default=Path("runs/game-value"))
@@ -58,8 +71,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true")
 
 
-def _games(paths: list[Path]) -> dict[str, dict[str, Any]]:
-    """The configs grouped by the game they play, named by scenario."""
+def _games(paths: list[Path], scenarios: list[str] = ()) -> dict[str, dict[str, Any]]:
+    """The configs grouped by the game they play, named by scenario; then each scenario of
+    ``scenarios`` not played by one of them."""
     games: dict[str, dict[str, Any]] = {}
     for path in paths:
         cfg = load_league_config(path)
@@ -74,6 +88,13 @@ def _games(paths: list[Path]) -> dict[str, dict[str, Any]]:
         if entry["learner"] is None and learner is not None:
             entry["learner"] = {"spec": learner.spec, "args": dict(learner.args), "env": env,
                                 "config": str(path)}
+    for name in scenarios:
+        game = game_of(scenario_env(name))
+        if games.get(name, {}).get("game", game) != game:
+            raise ValueError(f"scenario {name!r} and a config named after it play different "
+                             "games")
+        entry = games.setdefault(name, {"game": game, "configs": [], "learner": None})
+        entry["env"] = scenario_env(name)          # with what its learners observe
     return games
 
 
@@ -90,17 +111,28 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
     store = args.runs / f"{name}-{key}"
     gv = measure_game_value(entry["game"], name, seed=args.seed, half_width=args.half_width,
                             pilot=args.pilot, max_trials=args.max_trials,
-                            mirror=not args.no_mirror, draws=args.draws, backend=backend,
+                            mirror=not args.no_mirror, family=args.family,
+                            draws=args.draws, backend=backend,
                             store=store, progress=False if args.no_progress else None)
+    # the checks play against the grid's Nash mixtures, which depend on its plans
+    grid = "" if args.family == "hold" else f"{args.family}-"
     if args.late_trials > 0:
-        gv.checks["late"] = _cached(store / f"late-{args.late_trials}.json",
+        gv.checks["late"] = _cached(store / f"late-{grid}{args.late_trials}.json",
                                     lambda: late_plans(gv, args.late_trials, backend))
+    if args.watcher_trials > 0 and entry["game"].get("kicker_may_wait"):
+        env = entry.get("env") or entry["game"]
+        tag = hashlib.sha1(json.dumps(env, sort_keys=True).encode()).hexdigest()[:8]
+        gv.checks["watcher"] = _cached(
+            store / f"watcher-{grid}{tag}-{args.watcher_trials}-"
+                    f"{args.watcher_eval_trials}.json",
+            lambda: trained_kicker(gv, env, args.watcher_trials, args.watcher_eval_trials,
+                                   backend=backend))
     learner = entry["learner"]
     if args.dqn_trials > 0 and learner is not None:
         tag = hashlib.sha1(json.dumps(learner, sort_keys=True, default=str).encode()
                            ).hexdigest()[:8]
         gv.checks["dqn"] = _cached(
-            store / f"dqn-{tag}-{args.dqn_trials}-{args.dqn_eval_trials}.json",
+            store / f"dqn-{grid}{tag}-{args.dqn_trials}-{args.dqn_eval_trials}.json",
             lambda: trained_keeper(gv, learner["env"], learner["spec"], learner["args"],
                                    args.dqn_trials, args.dqn_eval_trials, learner["config"],
                                    backend))
@@ -109,7 +141,9 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
 
 def run(args: argparse.Namespace) -> int:
     """Measure every config's game, print the headline, write the markdown and the JSON."""
-    games = _games(list(args.configs))
+    if not args.configs and not args.scenario:
+        raise ValueError("game-value needs league configs or --scenario NAME")
+    games = _games(list(args.configs), list(args.scenario))
     measured: dict[str, GameValue] = {}
     with make_backend(args.backend, args.workers) as backend:
         for name, entry in games.items():
