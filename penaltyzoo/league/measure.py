@@ -47,36 +47,34 @@ def count_task(task: Task) -> list[Counts]:
     return out
 
 
+CELLS_PER_WORKER = 4   # tasks a worker takes between two progress updates
+
+
 def _chunks(items: Sequence[Any], size: int) -> list[Sequence[Any]]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
 def play_cells(env_kwargs: Mapping[str, Any], cells: Sequence[Cell], backend: Backend | None,
                tick: Callable[[int], None] | None = None) -> list[Counts]:
-    """Every cell's counts, in the order of ``cells``: one evaluation task per keeper with its
-    cells as matches, on ``backend`` (serial when None).  ``tick(trials)`` after each batch of
-    tasks (a progress bar's update)."""
+    """Every cell's counts, in the order of ``cells``: one evaluation task a cell, on
+    ``backend`` (serial when None).  ``tick(trials)`` after each batch of tasks (a progress
+    bar's update).
+
+    A task a cell, not a task a keeper with all its cells: a keeper's row of 15-26 cells was one
+    long task, and the last batch left a worker idle behind it.  The counts are the same either
+    way: a frozen keeper is reseeded for every match from the match's seed."""
     backend = backend or SerialBackend()
-    by_keeper: dict[str, list[int]] = {}
-    for i, cell in enumerate(cells):
-        by_keeper.setdefault(cell.keeper.label, []).append(i)
-    tasks, order = [], []
-    for label, members in by_keeper.items():
-        plans = tuple(MatchPlan(k, cells[i].kicker, cells[i].seed, cells[i].trials)
-                      for k, i in enumerate(members))
-        tasks.append(Task(f"measure/{label}", dict(env_kwargs), "keeper",
-                          cells[members[0]].keeper, False, plans))
-        order.append(members)
-    out: list[Counts | None] = [None] * len(cells)
+    tasks = [Task(f"measure/{cell.keeper.label}/{cell.kicker.label}", dict(env_kwargs), "keeper",
+                  cell.keeper, False, (MatchPlan(0, cell.kicker, cell.seed, cell.trials),))
+             for cell in cells]
+    out: list[Counts] = []
     # batches of a few tasks per worker, so that progress shows and the workers stay busy
-    for batch in _chunks(list(range(len(tasks))), max(1, 2 * backend.workers)):
-        results = backend.map(count_task, [tasks[t] for t in batch])
-        for t, counts in zip(batch, results, strict=True):
-            for i, c in zip(order[t], counts, strict=True):
-                out[i] = c
+    for batch in _chunks(tasks, max(1, CELLS_PER_WORKER * backend.workers)):
+        for counts in backend.map(count_task, batch):
+            out.extend(counts)
             if tick is not None:
                 tick(sum(c.trials for c in counts))
-    return out  # type: ignore[return-value]
+    return out
 
 
 @dataclass(frozen=True)
