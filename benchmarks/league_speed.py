@@ -13,9 +13,11 @@ b. league: whole generations of a league config (default ``configs/league-small.
    applying results and snapshots, and committing state.json and the summary (serial).
 
 Every figure is matches per second; the ratio is 2 workers over 1.  Both runs of (b) give the
-same league (checked), as they must.
+same league (checked), as they must.  With ``--repeat N`` each figure is the median of N runs,
+the worker counts alternating (a shared machine's load and clock drift hit both alike).
 
     python benchmarks/league_speed.py --generations 3
+    python benchmarks/league_speed.py --config configs/league.toml --generations 3 --repeat 3
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import argparse
 import json
 import math
 import platform
+import statistics
 import sys
 import tempfile
 import time
@@ -38,6 +41,7 @@ from penaltyzoo.league.tasks import AgentPayload, MatchPlan, Task, run_task
 from penaltyzoo.play.records import read_records
 
 ROOT = Path(__file__).resolve().parents[1]
+GENERATION_PHASES = ("plan", "tasks", "apply")
 
 
 def _warm(backend) -> None:
@@ -86,22 +90,31 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--generations", type=int, default=3)
     parser.add_argument("--eval-matches", type=int, default=40)
     parser.add_argument("--eval-trials", type=int, default=200)
+    parser.add_argument("--repeat", type=int, default=1)
     args = parser.parse_args(argv)
 
-    results: dict[str, dict[str, float]] = {"evaluation": {}, "league": {}}
-    phases: dict[str, dict[str, float]] = {}
+    runs: dict[str, dict[str, list[float]]] = {"evaluation": {"1": [], "2": []},
+                                               "league": {"1": [], "2": []}}
+    phase_runs: dict[str, list[dict[str, float]]] = {"1": [], "2": []}
+    same = True
     with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:
-        for workers in (1, 2):
-            with LocalBackend(workers) as backend:
-                _warm(backend)
-                results["evaluation"][str(workers)] = eval_workload(
-                    backend, args.eval_matches, args.eval_trials)
-                rate, matches, phases[str(workers)] = league_workload(
-                    backend, args.config, args.generations, Path(tmp) / f"w{workers}")
-                results["league"][str(workers)] = rate
-        a = read_records(Path(tmp) / "w1").drop(columns=["run"])
-        b = read_records(Path(tmp) / "w2").drop(columns=["run"])
-        same = a.equals(b)
+        for rep in range(args.repeat):
+            for workers in (1, 2):
+                out = Path(tmp) / f"r{rep}w{workers}"
+                with LocalBackend(workers) as backend:
+                    _warm(backend)
+                    runs["evaluation"][str(workers)].append(eval_workload(
+                        backend, args.eval_matches, args.eval_trials))
+                    rate, matches, phases = league_workload(
+                        backend, args.config, args.generations, out)
+                    runs["league"][str(workers)].append(rate)
+                    phase_runs[str(workers)].append(phases)
+            a = read_records(Path(tmp) / f"r{rep}w1").drop(columns=["run"])
+            b = read_records(Path(tmp) / f"r{rep}w2").drop(columns=["run"])
+            same = same and a.equals(b)
+    results = {name: {w: statistics.median(v) for w, v in r.items()} for name, r in runs.items()}
+    phases = {w: {k: statistics.median(p[k] for p in ps) for k in ps[0]}
+              for w, ps in phase_runs.items()}
     for r in results.values():
         r["ratio"] = r["2"] / r["1"]
     print(f"{'workload':<12}{'1 worker':>12}{'2 workers':>12}{'ratio':>8}   (matches/s)")
@@ -111,9 +124,13 @@ def main(argv: list[str] | None = None) -> int:
     for phase in phases["1"]:
         one, two = phases["1"][phase], phases["2"][phase]
         print(f"{phase:<12}{one:>12.2f}{two:>12.2f}{one / two if two else math.nan:>8.2f}")
+    gens = {w: sum(phases[w][k] for k in GENERATION_PHASES) for w in ("1", "2")}
+    print(f"{'generations':<12}{gens['1']:>12.2f}{gens['2']:>12.2f}{gens['1'] / gens['2']:>8.2f}"
+          f"   (seconds of {' + '.join(GENERATION_PHASES)}: the generations without the "
+          "league's closing summary and commits)")
     print(f"league: {matches} matches over {args.generations} generations of {args.config.name}; "
-          f"same records with 1 and 2 workers: {same}")
-    print(json.dumps({"results": results, "phases": phases, "same_league": same,
+          f"median of {args.repeat} run(s); same records with 1 and 2 workers: {same}")
+    print(json.dumps({"results": results, "runs": runs, "phases": phases, "same_league": same,
                       "python": platform.python_version(), "machine": platform.machine(),
                       "argv": sys.argv[1:]}))
     return 0 if same else 1
