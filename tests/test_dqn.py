@@ -458,27 +458,6 @@ def _resume_keeper() -> DQNKeeper:
     return make_keeper(seed=5, context_kw={"n_actions": 3, **CORRIDOR_MIRROR}, **RESUME_KW)
 
 
-def test_resume_from_a_checkpoint_is_bit_identical(tmp_path):
-    n = 253
-    uninterrupted = _resume_keeper()
-    run_steps(uninterrupted, Corridor(seed=2), 2 * n)
-
-    first = _resume_keeper()
-    env = Corridor(seed=2)
-    run_steps(first, env, n)
-    assert first.replay._pending, "the save should fall inside an episode"
-    path = tmp_path / "ckpt" / "keeper.pt"
-    first.save(path)
-    resumed = _resume_keeper()
-    resumed.load(path)
-    assert_same_state(first, resumed)
-    run_steps(resumed, env, n)
-
-    assert uninterrupted.updates > 0
-    assert_same_state(uninterrupted, resumed)
-    assert [p.name for p in path.parent.iterdir()] == ["keeper.pt"]  # no temporary left
-
-
 def _as_tensors(value):
     """A checkpoint tree as ``torch.save`` wrote it before the array archive: tensors."""
     if isinstance(value, np.ndarray):
@@ -490,20 +469,29 @@ def _as_tensors(value):
     return value
 
 
-def test_a_checkpoint_written_by_torch_save_still_loads_and_resumes(tmp_path):
+@pytest.mark.parametrize("written_by", ["archive", "torch.save"])
+def test_resume_from_a_checkpoint_is_bit_identical(tmp_path, written_by):
+    """From this version's checkpoint, and from one as earlier versions wrote it."""
     n = 253
     uninterrupted = _resume_keeper()
     run_steps(uninterrupted, Corridor(seed=2), 2 * n)
+
     first = _resume_keeper()
     env = Corridor(seed=2)
     run_steps(first, env, n)
-    first.save(tmp_path / "new.pt")
-    torch.save(_as_tensors(read_tree(tmp_path / "new.pt")), tmp_path / "old.pt")
+    assert first.replay._pending, "the save should fall inside an episode"
+    path = tmp_path / "ckpt" / "keeper.pt"
+    first.save(path)
+    if written_by == "torch.save":
+        torch.save(_as_tensors(read_tree(path)), path)
     resumed = _resume_keeper()
-    resumed.load(tmp_path / "old.pt")
+    resumed.load(path)
     assert_same_state(first, resumed)
     run_steps(resumed, env, n)
+
+    assert uninterrupted.updates > 0
     assert_same_state(uninterrupted, resumed)
+    assert [p.name for p in path.parent.iterdir()] == ["keeper.pt"]  # no temporary left
 
 
 def test_checkpoint_holds_only_arrays_and_primitives(tmp_path):

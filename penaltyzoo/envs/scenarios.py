@@ -60,25 +60,19 @@ from typing import Any
 
 from penaltyzoo.core.registry import Registry
 
+_CONTESTED: dict[str, Any] = {
+    "preset": "contested",
+    "run_up_cycles": 5,
+    "kicker_actions": "aim",
+    "kicker_aims": 7,
+    "kicker_powers": [40.0, 70.0],
+    "keeper_stay": True,
+}
+
 SCENARIOS: dict[str, dict[str, Any]] = {
-    "contested": {
-        "preset": "contested",
-        "run_up_cycles": 5,
-        "kicker_actions": "aim",
-        "kicker_aims": 7,
-        "kicker_powers": [40.0, 70.0],
-        "keeper_stay": True,
-    },
-    "watching": {
-        "preset": "contested",
-        "run_up_cycles": 5,
-        "kicker_actions": "aim",
-        "kicker_aims": 7,
-        "kicker_powers": [40.0, 70.0],
-        "keeper_stay": True,
-        "kicker_may_wait": True,
-        "kicker_observation": "watching",
-    },
+    "contested": _CONTESTED,
+    # the same game, with a kicker that may wait and sees the keeper while it does
+    "watching": {**_CONTESTED, "kicker_may_wait": True, "kicker_observation": "watching"},
 }
 
 

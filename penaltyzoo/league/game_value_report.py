@@ -61,6 +61,12 @@ def matrix_frame(gv: GameValue) -> pd.DataFrame:
                      ignore_index=True)
 
 
+
+def _saves(counts: dict[str, int]) -> tuple[float, float, float]:
+    """A check's save rate and its Wilson interval, from its ``saves`` and ``trials``."""
+    lo, hi = wilson_interval(counts["saves"], counts["trials"])
+    return counts["saves"] / counts["trials"], lo, hi
+
 def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
     lines = []
     late = checks.get("late")
@@ -76,8 +82,7 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
     watcher = checks.get("watcher")
     if watcher:
         e = watcher["eval"]
-        lo, hi = wilson_interval(e["saves"], e["trials"])
-        rate = e["saves"] / e["trials"]
+        rate, lo, hi = _saves(e)
         lines.append(f"a {watcher['kicker']} kicker trained from scratch against the grid's "
                      f"Nash keeper for {watcher['train_trials']} trials, then {e['trials']} "
                      f"greedy trials: the keeper saves {interval(rate, lo, hi, '%')}, "
@@ -85,8 +90,7 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
     dqn = checks.get("dqn")
     if dqn:
         e = dqn["eval"]
-        lo, hi = wilson_interval(e["saves"], e["trials"])
-        rate = e["saves"] / e["trials"]
+        rate, lo, hi = _saves(e)
         lines.append(f"a {dqn['keeper']} keeper trained from scratch against the grid's Nash "
                      f"kicker for {dqn['train_trials']} trials ({dqn['observation']} "
                      f"observation, the settings of {dqn['settings']}), then {e['trials']} "
