@@ -7,7 +7,9 @@ grid's best response to the same mixture.
 The grid's best response to a mixture of kicker entries needs no new trials: a frozen kicker's
 shots are the discrete shots of the scenario, so its shot distribution is read from its
 evaluation records, and each plan's save rate against the mixture is its measured row of the
-grid (docs/scenarios.json) weighted by that distribution.
+grid (docs/scenarios.json) weighted by that distribution.  A grid whose kickers are the timed
+strategies of a kicker that may wait (``watching``) cannot be read that way (a trial's shot does
+not say when, or in answer to what, it was struck), so there the estimate is not made.
 """
 
 from __future__ import annotations
@@ -44,6 +46,12 @@ def shot_distribution(records: pd.DataFrame, kicker: str, shots: Sequence[str]) 
     return np.bincount(nearest, minlength=len(shots)) / len(rows)
 
 
+def reads_shots(gv: GameValue) -> bool:
+    """Whether ``gv``'s kickers are plain shots, so that a kicker entry's evaluation records
+    give its distribution over them (not a waiting kicker's timed strategies)."""
+    return all(_SHOT.fullmatch(k) for k in gv.kickers)
+
+
 def grid_best_response(gv: GameValue, records: pd.DataFrame, mixture: Mapping[str, float]
                        ) -> tuple[str, float]:
     """The grid's best plan against a mixture of kicker entries, and its save rate."""
@@ -78,7 +86,7 @@ def psro_rows(summary: Mapping[str, Any], state: Mapping[str, Any], records: pd.
                 f"{k} {w:.2f}" for k, w in sorted(mix.items(), key=lambda kv: -kv[1])),
                 "its save rate": pct(sum(w * _rate(summary, e["name"], c)
                                          for c, w in mix.items()))}
-            if gv is not None:
+            if gv is not None and reads_shots(gv):
                 plan, best = grid_best_response(gv, records, mix)
                 row["grid's best response"] = f"{plan} {pct(best)}"
             rows.append(row)

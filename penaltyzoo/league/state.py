@@ -14,7 +14,6 @@ from typing import Any
 
 from penaltyzoo.core.files import atomic_write_bytes, sha256_bytes
 from penaltyzoo.core.seeds import derive_seed
-from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.config import LeagueConfig, Member
 from penaltyzoo.league.entries import (
@@ -24,6 +23,7 @@ from penaltyzoo.league.entries import (
     pending_pairs,
     snapshot_entry,
 )
+from penaltyzoo.league.game_value import kicker_payloads
 from penaltyzoo.league.matchmaking import WinRates
 from penaltyzoo.league.ratings import Ratings
 from penaltyzoo.league.tasks import checkpoint_bytes, frozen_bytes
@@ -142,12 +142,12 @@ def initial_state(cfg: LeagueConfig, seed: int, env_kwargs: dict[str, Any],
             else:
                 _add_fixed(m, population, store, entries, ratings)
     if cfg.league.probe_shots:
-        for shot in env.kicker_action_table:
-            label = shot_label(shot.angle, shot.power)
-            entries.append(Entry(label, "kicker", "fixed",
-                                 {"angle": shot.angle, "power": shot.power},
+        # the kicker's pure strategies, as V_grid's columns: its shots, or, if it may wait,
+        # its timed strategies (a shot alone says nothing of when it is struck)
+        for probe in kicker_payloads(env):
+            entries.append(Entry(probe.label, "kicker", probe.spec, dict(probe.args),
                                  None, "probe_shots", None, 0, False))
-            ratings.add(label, "kicker", frozen=True)
+            ratings.add(probe.label, "kicker", frozen=True)
     env.close()
     state = {"version": STATE_VERSION, "kind": "league", "stage": "train", "generation": 0,
              "trial": 0, "entries": [asdict(e) for e in entries],

@@ -14,17 +14,23 @@ from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.game_value import game_of
 from penaltyzoo.league.game_value_report import load_game_values
 
-# the measured games that ship with the package's source: the repository's docs/
-SHIPPED = Path(__file__).resolve().parents[2] / "docs" / "scenarios.json"
+# the measured games that ship with the package's source, in the repository's docs/, the first
+# that holds a game its reference: contested's, then watching's, whose finer plan family
+# (``--family both``, the late dashes a watching kicker sees late or not at all) contains the
+# other and is the value a keeper can guarantee there
+SHIPPED_NAMES = ("scenarios.json", "watching-both.json", "watching.json")
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+SHIPPED = DOCS / "scenarios.json"
+REFERENCE_PATHS = (*(Path("docs") / n for n in SHIPPED_NAMES), *(DOCS / n for n in SHIPPED_NAMES))
 # how close to V_grid a league's Nash keeper should come (issue 12's target for league-small)
 NEAR = 0.05
 
 
 def reference_value(env_kwargs: Mapping[str, Any],
-                    paths: Iterable[str | Path] = ("docs/scenarios.json", SHIPPED)
-                    ) -> GameValue | None:
+                    paths: Iterable[str | Path] = REFERENCE_PATHS) -> GameValue | None:
     """The measured ``V_grid`` of the game ``env_kwargs`` plays, from the first of ``paths``
-    that holds it (the same options, less what only a learner reads); None if none does."""
+    that holds it (the same options, less what only a learner reads; by default the working
+    directory's docs/, then the shipped ones, :data:`SHIPPED_NAMES`); None if none does."""
     game = game_of(env_kwargs)
     for path in paths:
         path = Path(path)
@@ -48,6 +54,11 @@ def _points(x: float) -> str:
     return f"{100 * abs(x):.1f} points"
 
 
+def _doc(gv: GameValue) -> str:
+    """Where the shipped docs show ``gv``'s game (the first of :data:`SHIPPED_NAMES` for it)."""
+    return "docs/watching-both.md" if gv.env.get("kicker_may_wait") else "docs/scenarios.md"
+
+
 def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
     guaranteed = h.get("keeper_mix_worst_case_all")
     if guaranteed is None:
@@ -63,7 +74,7 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
                  f"{_points(gap)} short of it" if gap > 0 else f"{_points(gap)} above it")
         lines.append(f"Without learning, scripted run-up plans mixed at Nash guarantee "
                      f"V_grid = {_pct(gv.value)} [{_pct(lo)}, {_pct(hi)}] in this game "
-                     f"(`{gv.name}`, docs/scenarios.md): the league's Nash keeper is {where}.")
+                     f"(`{gv.name}`, {_doc(gv)}): the league's Nash keeper is {where}.")
     else:
         lines.append("This game's value without learning (V_grid) is not measured: run "
                      "`penaltyzoo game-value CONFIG` to set the league beside it.")

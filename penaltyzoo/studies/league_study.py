@@ -2,7 +2,8 @@
 :mod:`penaltyzoo.league.meta_strategy` run on a league config under several seeds at the same
 trial budget, each league's Nash mixtures measured against independent best responses
 (:func:`penaltyzoo.league.exploitability.measure_league`), and the figures set beside the game's
-value without learning (``V_grid``, docs/scenarios.json).
+value without learning (``V_grid``: docs/scenarios.json for ``contested``, docs/watching-both.json
+for ``watching``, :func:`penaltyzoo.league.verdict.reference_value`).
 
     penaltyzoo league-study configs/league.toml --seeds 3
 
@@ -34,7 +35,7 @@ from penaltyzoo.league.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.meta_strategy import META_STRATEGIES
 from penaltyzoo.league.metrics import league_game
-from penaltyzoo.league.report_equilibrium import grid_best_response
+from penaltyzoo.league.report_equilibrium import grid_best_response, reads_shots
 from penaltyzoo.league.saved import SavedLeague
 from penaltyzoo.play.records import read_records
 
@@ -66,7 +67,10 @@ def study_config(path: str | Path, meta: str, seed: int, generations: int | None
 
 def nash_conv_curve(run_dir: Path, gv: GameValue) -> list[dict[str, float]]:
     """The estimated NashConv after each generation an entry joined, against training trials
-    so far (see the module's docstring)."""
+    so far (see the module's docstring); none for a grid of timed kickers (``watching``), whose
+    columns a kicker's shots do not give (:func:`~.report_equilibrium.reads_shots`)."""
+    if not reads_shots(gv):
+        return []
     league = SavedLeague(run_dir)
     entries, payoff = league.state["entries"], league.state["payoff"]
     records = read_records(run_dir)
