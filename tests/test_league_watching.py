@@ -15,7 +15,7 @@ from penaltyzoo.league.coordinator import League
 from penaltyzoo.league.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.exploitability_report import league_eval_blocks
 from penaltyzoo.league.report_equilibrium import reads_shots
-from penaltyzoo.league.verdict import reference_value
+from penaltyzoo.league.verdict import reference_value, shipped_doc
 from penaltyzoo.play.records import read_records
 from penaltyzoo.studies.league_study import nash_conv_curve, study_config
 from penaltyzoo.train.config import config_to_dict, dump_toml
@@ -106,6 +106,7 @@ def test_the_study_finds_watchings_v_grid_and_skips_the_shot_read_curve(tmp_path
     assert gv is not None and gv.name == "watching" and len(gv.kickers) == TIMED
     assert len(gv.keepers) == 67 and 0.15 < gv.value < 0.3       # docs/watching-both.json
     assert not reads_shots(gv) and nash_conv_curve(tmp_path, gv) == []
+    assert shipped_doc(gv) == "docs/watching-both.md"
     contested = reference_value(load_league_config(ROOT / "configs" / "league-small.toml")
                                 .resolved_env())
     assert contested.name == "contested" and reads_shots(contested)

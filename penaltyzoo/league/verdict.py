@@ -54,7 +54,7 @@ def _points(x: float) -> str:
     return f"{100 * abs(x):.1f} points"
 
 
-def _doc(gv: GameValue) -> str:
+def shipped_doc(gv: GameValue) -> str:
     """Where the shipped docs show ``gv``'s game (the first of :data:`SHIPPED_NAMES` for it)."""
     return "docs/watching-both.md" if gv.env.get("kicker_may_wait") else "docs/scenarios.md"
 
@@ -74,7 +74,7 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
                  f"{_points(gap)} short of it" if gap > 0 else f"{_points(gap)} above it")
         lines.append(f"Without learning, scripted run-up plans mixed at Nash guarantee "
                      f"V_grid = {_pct(gv.value)} [{_pct(lo)}, {_pct(hi)}] in this game "
-                     f"(`{gv.name}`, {_doc(gv)}): the league's Nash keeper is {where}.")
+                     f"(`{gv.name}`, {shipped_doc(gv)}): the league's Nash keeper is {where}.")
     else:
         lines.append("This game's value without learning (V_grid) is not measured: run "
                      "`penaltyzoo game-value CONFIG` to set the league beside it.")

@@ -26,6 +26,7 @@ from penaltyzoo.analysis.report_kit import (
 from penaltyzoo.core.files import atomic_write_json, atomic_write_text
 from penaltyzoo.core.provenance import header_lines
 from penaltyzoo.league.game_solution import GameValue
+from penaltyzoo.league.verdict import shipped_doc
 from penaltyzoo.studies.league_study import over_seeds
 
 # issue 12's targets for the best meta-strategy, in every seed
@@ -98,6 +99,13 @@ def targets_verdict(table_: pd.DataFrame) -> str:
             "the others fall short in the seeds counted.")
 
 
+def _pure(gv: GameValue | None) -> str:
+    """The kicker's pure strategies in words: a waiting kicker's are timed, not plain shots."""
+    if gv is not None and gv.env.get("kicker_may_wait"):
+        return "timed strategy (a shot at the first or last cycle, or the reactive kicker's)"
+    return "pure shot"
+
+
 def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
                   gv: GameValue | None, out: Path) -> list[Block]:
     blocks: list[Block] = [heading(2, f"`{config}`")]
@@ -107,13 +115,13 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
         kmix = ", ".join(f"{k} {pct(w)}" for k, w in gv.kicker_mix.items() if w > 1e-3)
         blocks.append(bullets([
             f"`V_grid` ({gv.name}) = {pct(gv.value)} [{pct(lo, 1, '')}, {pct(hi, 1, '')}]: "
-            f"what scripted run-up plans guarantee (docs/scenarios.md)",
+            f"what scripted run-up plans guarantee ({shipped_doc(gv)})",
             f"keeper's Nash mixture: {mix}", f"kicker's Nash mixture: {kmix}"]))
     t = meta_table(rows, gv)
     blocks += [paragraph("Mean over seeds [95% t-interval over seeds, cut to the values the "
                          "figure can take: 0-100% for a save rate, 0-200 points for NashConv]. "
                          "NashConv = the kicker's gain by "
-                         "its best pure shot against the Nash keeper plus the keeper's gain by "
+                         f"its best {_pure(gv)} against the Nash keeper plus the keeper's gain by "
                          "its best response found (the scripted grid or a fresh DQN) against "
                          "the Nash kicker; 0 is an exact equilibrium."), table(t),
                paragraph(targets_verdict(t)), paragraph("Each league:"), table(_per_seed(rows))]
