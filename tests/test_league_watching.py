@@ -14,6 +14,7 @@ from penaltyzoo.league.config import load_league_config, parse_league_config
 from penaltyzoo.league.coordinator import League
 from penaltyzoo.league.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.exploitability_report import league_eval_blocks
+from penaltyzoo.league.report import write_league_report
 from penaltyzoo.league.report_equilibrium import reads_shots
 from penaltyzoo.league.verdict import reference_value, shipped_doc
 from penaltyzoo.play.records import read_records
@@ -62,6 +63,9 @@ def test_a_tiny_watching_league_runs_with_the_timed_strategies_as_probes(tmp_pat
     # a probe's save rates are measured: every keeper's guaranteed rate reads off them
     assert summary["headline"]["keeper_mix_worst_case_all"] <= summary["headline"]["value"]
     assert (df["kind"] == "eval").any() and df["kicker"].isin([e["name"] for e in probes]).any()
+    # its report names the probes for what they are
+    text = write_league_report(tmp_path / "run", tmp_path / "report").read_text()
+    assert "every timed strategy (held-out probes)" in text and "every pure shot" not in text
 
 
 @pytest.fixture

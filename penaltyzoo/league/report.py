@@ -267,7 +267,11 @@ def _payoff_section(s: Summary, entries: Sequence[Mapping[str, Any]], out: Path
     payoff = _payoff(pay)
     csv = _write_csv(payoff, out / "league_payoff.csv")
     shown = _shown_entries(s, entries)
-    probes = [e["name"] for e in entries if e["source"] == "probe_shots"]
+    probe_entries = [e for e in entries if e["source"] == "probe_shots"]
+    probes = [e["name"] for e in probe_entries]
+    # a kicker that may wait is probed with its timed strategies, not with shots alone
+    probed = ("every pure shot" if all(e["spec"] == "fixed" for e in probe_entries)
+              else "every timed strategy")
     keepers = [k for k in pay["keepers"] if k in shown]
     league_kickers = [c for c in pay["kickers"] if c in shown and c not in probes]
     blocks = [heading(2, "Payoff matrix"), paragraph(
@@ -277,7 +281,7 @@ def _payoff_section(s: Summary, entries: Sequence[Mapping[str, Any]], out: Path
     blocks += _heatmap(payoff, keepers, league_kickers, "the league's kickers",
                        out / "league_payoff.png")
     if probes:
-        blocks += _heatmap(payoff, keepers, probes, "every pure shot (held-out probes): each "
+        blocks += _heatmap(payoff, keepers, probes, f"{probed} (held-out probes): each "
                            "keeper's worst case is its lowest cell",
                            out / "league_payoff_shots.png")
     return blocks

@@ -63,7 +63,10 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
     guaranteed = h.get("keeper_mix_worst_case_all")
     if guaranteed is None:
         return []
-    lines = [f"Against every kicker evaluated (the pool's, held-out ones and every pure shot "
+    # a kicker that may wait is probed with its timed strategies (state.initial_state)
+    probed = ("timed strategy" if gv is not None and gv.env.get("kicker_may_wait")
+              else "pure shot")
+    lines = [f"Against every kicker evaluated (the pool's, held-out ones and every {probed} "
              f"the league probed), the league's Nash keeper guarantees {_pct(guaranteed)}: a "
              f"kicker from outside the league can take {_points(h['value'] - guaranteed)} off "
              "the league's value."]
