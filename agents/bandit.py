@@ -1,11 +1,9 @@
 """A learning kicker: a multi-armed bandit over the env's discrete shots (aim points x powers).
 
 The kicker shoots once per trial, so its whole problem is which shot to take: a bandit.  Each
-arm keeps a (discounted) count of shots and of goals; the policy turns those into a choice:
-
-* ``thompson``: draw a scoring rate for every arm from its Beta posterior, shoot the best draw;
-* ``ucb``: the arm with the highest mean plus ``ucb_c * sqrt(2 ln N / n)`` (untried arms first);
-* ``epsilon``: a uniformly random arm with probability ``epsilon``, else the best mean.
+arm keeps a (discounted) count of shots and of goals; the policy turns those into a choice
+(``thompson``, ``ucb`` or ``epsilon``: :mod:`agents.arm_choice`, shared with the plan-bandit
+keeper).
 
 ``discount`` < 1 forgets old shots geometrically (every count is multiplied by it before each
 update), which keeps the kicker following a keeper that is itself learning; 1 keeps them all.
@@ -23,17 +21,17 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from agents.arm_choice import ArmPolicy
 from penaltyzoo.core.files import atomic_write_text
 from penaltyzoo.play.agent import AgentContext, BaseAgent, corrupt_checkpoint, read_json_checkpoint
 
-POLICIES = ("thompson", "ucb", "epsilon")
-FROZEN_POLICIES = ("greedy", "sample")
 CHECKPOINT_FORMAT = "penaltyzoo-bandit-kicker"
 
 
@@ -48,29 +46,10 @@ class BanditKicker(BaseAgent):
                  contextual: bool = False, context_decimals: int = 1,
                  frozen_policy: str = "greedy") -> None:
         super().__init__()
-        if policy not in POLICIES:
-            raise ValueError(f"bandit policy must be one of {list(POLICIES)}, got {policy!r}")
-        if frozen_policy not in FROZEN_POLICIES:
-            raise ValueError(f"bandit frozen_policy must be one of {list(FROZEN_POLICIES)}, "
-                             f"got {frozen_policy!r}")
-        if not 0.0 <= float(epsilon) <= 1.0:
-            raise ValueError(f"bandit epsilon must be in [0, 1], got {epsilon!r}")
-        if not float(ucb_c) >= 0.0:
-            raise ValueError(f"bandit ucb_c must be >= 0, got {ucb_c!r}")
-        if not 0.0 < float(discount) <= 1.0:
-            raise ValueError(f"bandit discount must be in (0, 1], got {discount!r}")
-        try:
-            a0, b0 = (float(v) for v in prior)
-        except (TypeError, ValueError):
-            raise ValueError(f"bandit prior must be [alpha, beta], got {prior!r}") from None
-        if not (a0 > 0 and b0 > 0):
-            raise ValueError(f"bandit prior must be two positive numbers, got {prior!r}")
+        self.arms = ArmPolicy(policy, epsilon, ucb_c, discount, prior, frozen_policy)
         if isinstance(context_decimals, bool) or not isinstance(context_decimals, int):
             raise ValueError(f"bandit context_decimals must be an integer, got "
                              f"{context_decimals!r}")
-        self.policy, self.frozen_policy = policy, frozen_policy
-        self.epsilon, self.ucb_c, self.discount = float(epsilon), float(ucb_c), float(discount)
-        self.prior = (a0, b0)
         self.contextual, self.context_decimals = bool(contextual), context_decimals
         self.n_arms = 0
         self.tables: dict[str, np.ndarray] = {}   # context key -> [[shots], [goals]] per arm
@@ -102,41 +81,30 @@ class BanditKicker(BaseAgent):
             self.tables[key] = np.zeros((2, self.n_arms))
         return self.tables[key]
 
+    @property
+    def policy(self) -> str:
+        return self.arms.policy
+
+    @property
+    def frozen_policy(self) -> str:
+        return self.arms.frozen_policy
+
+    @frozen_policy.setter
+    def frozen_policy(self, value: str) -> None:
+        self.arms = replace(self.arms, frozen_policy=value)
+
     # ------------------------------------------------------------------ acting
     def means(self, observation: np.ndarray | None = None) -> np.ndarray:
         """Posterior mean scoring rate of every arm (the prior's mean for untried arms); with
         no observation, over every context's shots together."""
         if observation is not None:
-            shots, goals = self._table(self._key(observation))
-        else:
-            shots, goals = sum(self.tables.values(), np.zeros((2, self.n_arms)))
-        a0, b0 = self.prior
-        return (goals + a0) / (shots + a0 + b0)
-
-    def _argmax(self, values: np.ndarray) -> int:
-        best = np.flatnonzero(values >= values.max() - 1e-12)
-        return int(best[0] if len(best) == 1 else self.rng.choice(best))  # ties: at random
+            return self.arms.means(self._table(self._key(observation)))
+        return self.arms.means(sum(self.tables.values(), np.zeros((2, self.n_arms))))
 
     def act(self, observation: np.ndarray, info: Mapping[str, Any] | None = None) -> int:
         if self.context is None:
             raise RuntimeError("bandit kicker: setup() was not called")
-        table = self._table(self._key(observation))
-        shots, goals = table
-        a0, b0 = self.prior
-        mean = (goals + a0) / (shots + a0 + b0)
-        if not self.training and self.frozen_policy == "greedy":
-            return self._argmax(mean)
-        if self.policy == "thompson":
-            return self._argmax(self.rng.beta(goals + a0, np.maximum(shots - goals, 0.0) + b0))
-        if self.policy == "ucb":
-            untried = np.flatnonzero(shots < 1e-9)
-            if len(untried):
-                return int(self.rng.choice(untried))
-            bonus = self.ucb_c * np.sqrt(2.0 * math.log(shots.sum()) / shots)
-            return self._argmax(mean + bonus)
-        if self.rng.random() < self.epsilon:
-            return int(self.rng.integers(self.n_arms))
-        return self._argmax(mean)
+        return self.arms.choose(self._table(self._key(observation)), self.rng, self.training)
 
     # ------------------------------------------------------------------ learning
     def learn(self, observation, action, reward, next_observation, terminated, truncated) -> None:
@@ -146,11 +114,8 @@ class BanditKicker(BaseAgent):
         if not 0 <= arm < self.n_arms:
             raise ValueError(f"bandit kicker: action {action!r} is not one of its "
                              f"{self.n_arms} shots")
-        table = self._table(self._key(observation))
-        if self.discount < 1.0:
-            table *= self.discount
-        table[0, arm] += 1.0
-        table[1, arm] += 1.0 if float(reward) > self._goal_threshold else 0.0
+        self.arms.update(self._table(self._key(observation)), arm,
+                         float(reward) > self._goal_threshold)
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
         if self.training:

@@ -35,7 +35,8 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from penaltyzoo.core.seeds import derive_seed
-from penaltyzoo.envs.actions import DASH, plan_label, shot_label
+from penaltyzoo.envs import run_up_plans as run_up
+from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.backends import Backend
 from penaltyzoo.league.cell_counts import CellCounts, cell_key
@@ -44,7 +45,7 @@ from penaltyzoo.league.measure import Cell, play_cells
 from penaltyzoo.league.tasks import AgentPayload
 from penaltyzoo.league.timed_grid import mirror_kickers, shots, timed_payloads
 
-FAMILIES = ("hold", "late", "both")
+FAMILIES = run_up.FAMILIES
 ORACLE = AgentPayload("oracle", "oracle", {}, None)
 # env options that change only what a learning keeper sees and is rewarded with: scripted
 # players ignore them, so they are not part of the game
@@ -59,31 +60,18 @@ def game_of(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
 
 def blind_cycles(env: raw_env) -> int:
     """The keeper's actions chosen before it sees the ball move: the run-up's and the kick's."""
-    return env.unwrapped.run_up_cycles + 1
+    return run_up.blind_cycles(env.unwrapped.run_up_cycles)
 
 
 def plan_payloads(env: raw_env, family: str = "hold") -> list[AgentPayload]:
-    """The oracle, then every dash of the keeper's set held for 1..``blind_cycles`` cycles:
-    from the first cycle (``hold``: the keeper stands displaced at the kick) or ending at the
-    kick (``late``: it is still moving when the ball is struck); ``both``: the ``hold`` plans,
-    then the ``late`` ones not among them (a kicker that watches sees a late dash late, or,
-    in the kick's own cycle, not at all)."""
-    if family not in FAMILIES:
-        raise ValueError(f"unknown plan family {family!r}; valid: {', '.join(FAMILIES)}")
-    if family == "both":
-        hold = plan_payloads(env, "hold")
-        labels = {p.label for p in hold}
-        return hold + [p for p in plan_payloads(env, "late") if p.label not in labels]
-    blind = blind_cycles(env)
-    out = [ORACLE]
-    for i, action in enumerate(env.unwrapped.keeper_action_table):
-        if action.kind != DASH or action.power == 0.0:
-            continue            # a held stay is the oracle's own hold
-        for hold in range(1, blind + 1):
-            start = 0 if family == "hold" else blind - hold
-            out.append(AgentPayload(plan_label(action, hold, start), "plan",
-                                    {"action": i, "hold": hold, "start": start}, None))
-    return out
+    """The oracle, then the ``plan`` keeper at each of the env's run-up plans of ``family``
+    (:func:`penaltyzoo.envs.run_up_plans.run_up_plans`: every dash held for 1..``blind_cycles``
+    cycles, from the first cycle or ending at the kick)."""
+    plans = run_up.run_up_plans(env.unwrapped.keeper_action_table, env.unwrapped.run_up_cycles,
+                                family)
+    return [ORACLE] + [AgentPayload(p.label, "plan", {"action": p.action, "hold": p.hold,
+                                                      "start": p.start}, None)
+                       for p in plans if p.hold > 0]
 
 
 def shot_payloads(env: raw_env) -> list[AgentPayload]:

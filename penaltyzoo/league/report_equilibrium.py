@@ -70,11 +70,12 @@ def _rate(summary: Mapping[str, Any], keeper: str, kicker: str) -> float:
     return pay["saves"][i][j] / pay["n"][i][j]
 
 
-def psro_rows(summary: Mapping[str, Any], state: Mapping[str, Any], records: pd.DataFrame,
-              gv: GameValue | None) -> pd.DataFrame:
-    """One row per snapshot of a psro keeper learner: the mixture it was trained against (in
-    the generation before it was frozen), its save rate against it, and the grid's best
-    response to it."""
+def best_responses(summary: Mapping[str, Any], state: Mapping[str, Any], records: pd.DataFrame,
+                   gv: GameValue | None) -> list[dict[str, Any]]:
+    """One row per snapshot of a psro keeper learner: the learner, the snapshot, the mixture it
+    was trained against (in the generation before it was frozen), its save rate against it,
+    and the grid's best plan against it with that plan's rate (None where the grid's kickers
+    are not plain shots)."""
     rows = []
     for learner, noted in state.get("training_mixtures", {}).items():
         by_generation = {m["generation"]: m["mixture"] for m in noted}
@@ -82,14 +83,25 @@ def psro_rows(summary: Mapping[str, Any], state: Mapping[str, Any], records: pd.
             mix = by_generation.get(e["generation"] - 1)
             if e["source"] != learner or e["population"] != "keeper" or mix is None:
                 continue
-            row = {"keeper": e["name"], "trained against": ", ".join(
-                f"{k} {w:.2f}" for k, w in sorted(mix.items(), key=lambda kv: -kv[1])),
-                "its save rate": pct(sum(w * _rate(summary, e["name"], c)
-                                         for c, w in mix.items()))}
-            if gv is not None and reads_shots(gv):
-                plan, best = grid_best_response(gv, records, mix)
-                row["grid's best response"] = f"{plan} {pct(best)}"
-            rows.append(row)
+            plan, best = (grid_best_response(gv, records, mix)
+                          if gv is not None and reads_shots(gv) else (None, None))
+            rows.append({"learner": learner, "keeper": e["name"], "mixture": mix,
+                         "rate": sum(w * _rate(summary, e["name"], c) for c, w in mix.items()),
+                         "grid_plan": plan, "grid_rate": best})
+    return rows
+
+
+def psro_rows(summary: Mapping[str, Any], state: Mapping[str, Any], records: pd.DataFrame,
+              gv: GameValue | None) -> pd.DataFrame:
+    """:func:`best_responses` as the report's table."""
+    rows = []
+    for r in best_responses(summary, state, records, gv):
+        row = {"keeper": r["keeper"], "trained against": ", ".join(
+            f"{k} {w:.2f}" for k, w in sorted(r["mixture"].items(), key=lambda kv: -kv[1])),
+            "its save rate": pct(r["rate"])}
+        if r["grid_plan"] is not None:
+            row["grid's best response"] = f"{r['grid_plan']} {pct(r['grid_rate'])}"
+        rows.append(row)
     return pd.DataFrame(rows)
 
 

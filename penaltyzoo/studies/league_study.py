@@ -35,7 +35,7 @@ from penaltyzoo.league.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.game_solution import GameValue
 from penaltyzoo.league.meta_strategy import META_STRATEGIES
 from penaltyzoo.league.metrics import league_game
-from penaltyzoo.league.report_equilibrium import grid_best_response, reads_shots
+from penaltyzoo.league.report_equilibrium import best_responses, grid_best_response, reads_shots
 from penaltyzoo.league.saved import SavedLeague
 from penaltyzoo.play.records import read_records
 
@@ -65,15 +65,14 @@ def study_config(path: str | Path, meta: str, seed: int, generations: int | None
     return load_league_config(path, overrides)
 
 
-def nash_conv_curve(run_dir: Path, gv: GameValue) -> list[dict[str, float]]:
+def nash_conv_curve(league: SavedLeague, records: pd.DataFrame, gv: GameValue
+                   ) -> list[dict[str, float]]:
     """The estimated NashConv after each generation an entry joined, against training trials
     so far (see the module's docstring); none for a grid of timed kickers (``watching``), whose
     columns a kicker's shots do not give (:func:`~.report_equilibrium.reads_shots`)."""
     if not reads_shots(gv):
         return []
-    league = SavedLeague(run_dir)
     entries, payoff = league.state["entries"], league.state["payoff"]
-    records = read_records(run_dir)
     train = records[records["kind"] == "train"]
     rows = []
     for g in sorted({int(e["generation"]) for e in entries}):
@@ -84,6 +83,18 @@ def nash_conv_curve(run_dir: Path, gv: GameValue) -> list[dict[str, float]]:
         rows.append({"generation": g, "trials": int((train["generation"] < g).sum()),
                      "nash_conv": best - game["keeper_mix_worst_case_all"]})
     return rows
+
+
+def response_gaps(league: SavedLeague, records: pd.DataFrame, summary: dict[str, Any],
+                  gv: GameValue) -> list[dict[str, Any]]:
+    """Each psro keeper snapshot's save rate against the mixture it trained against, beside
+    the grid's best plan against the same mixture: how good a best response its learner is
+    (:func:`~.report_equilibrium.best_responses`; none where the grid's kickers are timed)."""
+    if not reads_shots(gv):
+        return []
+    return [{"learner": r["learner"], "keeper": r["keeper"], "rate": r["rate"],
+             "grid_rate": r["grid_rate"], "gap": r["rate"] - r["grid_rate"]}
+            for r in best_responses(summary, league.state, records, gv)]
 
 
 def _row(cfg: LeagueConfig, meta: str, seed: int, run_dir: Path, t: dict[str, Any],
@@ -106,7 +117,7 @@ def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: 
                      echo: Callable[[str], None] = print) -> dict[str, Any]:
     """Every (config, meta, seed) league, its measurements and its curve; resumes from
     ``runs``.  ``reference`` gives a config's measured ``V_grid`` (None: no curve)."""
-    rows, curves = [], []
+    rows, curves, responses = [], [], []
     for path in configs:
         for meta in metas:
             if meta not in META_STRATEGIES:
@@ -129,9 +140,12 @@ def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: 
                      f"guaranteed {100 * row['kicker_best_response']:.1f}%")
                 gv = reference(cfg)
                 if gv is not None:
-                    curves += [{"config": row["config"], "meta": meta, "seed": seed, **c}
-                               for c in nash_conv_curve(run_dir, gv)]
-    return {"rows": rows, "curves": curves}
+                    league, records = SavedLeague(run_dir), read_records(run_dir)
+                    tag = {"config": row["config"], "meta": meta, "seed": seed}
+                    curves += [{**tag, **c} for c in nash_conv_curve(league, records, gv)]
+                    responses += [{**tag, **r}
+                                  for r in response_gaps(league, records, summary, gv)]
+    return {"rows": rows, "curves": curves, "responses": responses}
 
 
 def over_seeds(rows: pd.DataFrame, column: str,

@@ -106,8 +106,23 @@ def _pure(gv: GameValue | None) -> str:
     return "pure shot"
 
 
+def response_table(responses: pd.DataFrame) -> pd.DataFrame:
+    """Per keeper learner of the psro leagues: how far its snapshots' save rates against the
+    mixtures they trained against fall below the grid's best plan against the same mixtures."""
+    rows = []
+    for learner, r in responses.groupby("learner", sort=False):
+        rows.append({"keeper learner": learner, "snapshots": len(r),
+                     "its save rate (mean)": pct(r["rate"].mean()),
+                     "grid's best plan (mean)": pct(r["grid_rate"].mean()),
+                     "gap (pp), mean": f"{100 * r['gap'].mean():+.1f}",
+                     "gap (pp), last snapshot of each seed": ", ".join(
+                         f"{100 * g:+.1f}" for g in r.groupby("seed")["gap"].last())})
+    return pd.DataFrame(rows)
+
+
 def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
-                  gv: GameValue | None, out: Path) -> list[Block]:
+                  gv: GameValue | None, out: Path,
+                  responses: pd.DataFrame | None = None) -> list[Block]:
     blocks: list[Block] = [heading(2, f"`{config}`")]
     if gv is not None:
         lo, hi = gv.value_interval
@@ -125,6 +140,14 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
                          "its best response found (the scripted grid or a fresh DQN) against "
                          "the Nash kicker; 0 is an exact equilibrium."), table(t),
                paragraph(targets_verdict(t)), paragraph("Each league:"), table(_per_seed(rows))]
+    if responses is not None and not responses.empty:
+        blocks += [paragraph("Each psro keeper learner as a best response: every snapshot's "
+                             "save rate against the kicker mixture it trained against (from the "
+                             "evaluation matches), less the scripted grid's best plan against "
+                             "the same mixture (the grid's rows weighted by each kicker's "
+                             "evaluated shots). Near 0 is a good best-response learner; PSRO "
+                             "reaches the equilibrium only with one."),
+                   table(response_table(responses))]
     if not curves.empty:
         name = f"league_nash_conv_{config}.png"
         plot_curves(curves, out / name, f"{config}: NashConv over training")
@@ -139,13 +162,16 @@ def write_study_report(result: Mapping[str, Any], out: Path, prov: Mapping[str, 
     """``out/league.md``, its figures and ``out/league-study.json``."""
     out.mkdir(parents=True, exist_ok=True)
     rows, curves = pd.DataFrame(result["rows"]), pd.DataFrame(result["curves"])
+    responses = pd.DataFrame(result.get("responses", []))
     blocks: list[Block] = [heading(1, "League self-play against the game's equilibrium"),
                            bullets([line[2:] for line in header_lines(prov)])]
     if expected:
         blocks.append(paragraph(expected))
     for config in dict.fromkeys(rows["config"]):
         mine = curves[curves["config"] == config] if not curves.empty else curves
+        theirs = (responses[responses["config"] == config] if not responses.empty
+                  else responses)
         blocks += config_blocks(config, rows[rows["config"] == config], mine,
-                                reference(config), out)
+                                reference(config), out, theirs)
     atomic_write_json(out / "league-study.json", {**result, "provenance": dict(prov)})
     return atomic_write_text(out / "league.md", render_markdown(blocks))

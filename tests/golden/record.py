@@ -102,7 +102,8 @@ def produce(work: Path) -> dict[str, Any]:
     out["eval"] = records(work / "eval")
     out["eval-stdout"] = stdout.replace(str(work), "WORK")
 
-    league_cfg = (ROOT / "configs" / "league-small.toml").read_text()
+    # the league-small config as it stood when the records were made (configs/ moves on)
+    league_cfg = (Path(__file__).parent / "league-small.toml").read_text()
     league_cfg = re.sub(r"(?m)^generations = \d+", "generations = 2", league_cfg)
     (work / "league-golden.toml").write_text(league_cfg)
     cli("league", str(work / "league-golden.toml"), "--out", str(work / "league"),
