@@ -50,7 +50,8 @@ is struck, and the run-up that ``contested``'s keeper commits in is worth little
 
 The scripted keepers that move during the run-up are ``guess`` (``agents.keepers.GuessingKeeper``:
 an oracle shown a phantom shot at ``guess_y`` before the ball moves) and ``plan``
-(``agents.plans.PlanKeeper``: one action held for a number of run-up cycles, then the oracle).
+(``agents.plans.PlanKeeper``: one action held for a number of run-up cycles, then the oracle);
+the learning keeper over those plans is ``plan-bandit`` (``agents.plan_bandit``).
 """
 
 from __future__ import annotations
