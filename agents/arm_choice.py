@@ -14,7 +14,7 @@ pure strategy: a league's Nash mixture does the mixing) or keeps sampling (``"sa
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -88,6 +88,21 @@ class ArmPolicy:
             table *= self.discount
         table[0, arm] += 1.0
         table[1, arm] += 1.0 if success else 0.0
+
+
+class ArmPolicyHolder:
+    """An agent whose choices an :class:`ArmPolicy` (``self.arms``) makes: ``frozen_policy``
+    reads and sets the policy's frozen play (``keeper.frozen_policy = "sample"``)."""
+
+    arms: ArmPolicy
+
+    @property
+    def frozen_policy(self) -> str:
+        return self.arms.frozen_policy
+
+    @frozen_policy.setter
+    def frozen_policy(self, value: str) -> None:
+        self.arms = replace(self.arms, frozen_policy=value)
 
 
 def argmax(values: np.ndarray, rng: np.random.Generator) -> int:

@@ -21,21 +21,20 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from agents.arm_choice import ArmPolicy
+from agents.arm_choice import ArmPolicy, ArmPolicyHolder
 from penaltyzoo.core.files import atomic_write_text
 from penaltyzoo.play.agent import AgentContext, BaseAgent, corrupt_checkpoint, read_json_checkpoint
 
 CHECKPOINT_FORMAT = "penaltyzoo-bandit-kicker"
 
 
-class BanditKicker(BaseAgent):
+class BanditKicker(ArmPolicyHolder, BaseAgent):
     """A bandit kicker over the env's ``kicker_actions="aim"`` shots."""
 
     name = "bandit"
@@ -84,14 +83,6 @@ class BanditKicker(BaseAgent):
     @property
     def policy(self) -> str:
         return self.arms.policy
-
-    @property
-    def frozen_policy(self) -> str:
-        return self.arms.frozen_policy
-
-    @frozen_policy.setter
-    def frozen_policy(self, value: str) -> None:
-        self.arms = replace(self.arms, frozen_policy=value)
 
     # ------------------------------------------------------------------ acting
     def means(self, observation: np.ndarray | None = None) -> np.ndarray:

@@ -21,14 +21,13 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from agents.arm_choice import ArmPolicy
+from agents.arm_choice import ArmPolicy, ArmPolicyHolder
 from agents.plans import PlanKeeper
 from penaltyzoo.core.files import atomic_write_text
 from penaltyzoo.envs.run_up_plans import FAMILIES, RunUpPlan, run_up_plans
@@ -37,7 +36,7 @@ from penaltyzoo.play.agent import AgentContext, BaseAgent, corrupt_checkpoint, r
 CHECKPOINT_FORMAT = "penaltyzoo-plan-bandit-keeper"
 
 
-class PlanBanditKeeper(BaseAgent):
+class PlanBanditKeeper(ArmPolicyHolder, BaseAgent):
     """A bandit keeper over the env's run-up plans, then the ``base`` keeper (the oracle)."""
 
     name = "plan-bandit"
@@ -59,14 +58,6 @@ class PlanBanditKeeper(BaseAgent):
         self.table = np.zeros((2, 0))     # [[plays], [trials without a goal]] per plan
         self.trials = 0
         self.current: int | None = None   # the plan of the trial under way
-
-    @property
-    def frozen_policy(self) -> str:
-        return self.arms.frozen_policy
-
-    @frozen_policy.setter
-    def frozen_policy(self, value: str) -> None:
-        self.arms = replace(self.arms, frozen_policy=value)
 
     def setup(self, context: AgentContext) -> None:
         if not isinstance(context.action_space, gym.spaces.Discrete):
