@@ -118,6 +118,9 @@ class LeagueSettings(_Strict):
     matches_per_generation: int = Field(4, ge=1)   # per learner
     trials_per_match: int = Field(50, ge=1)
     eval_trials: int = Field(100, ge=1)            # per pair of frozen entries
+    # the Nash support's pairs are evaluated again, eval_trials at a time, until each holds
+    # this many trials (0: never; penaltyzoo.league.refinement)
+    refine_trials: int = Field(0, ge=0)
     # every discrete shot of the env as a held-out fixed kicker ("shot[+22.6,100]"), so each
     # keeper's save rate against any pure shot, and hence its guaranteed one, can be read off
     probe_shots: bool = False

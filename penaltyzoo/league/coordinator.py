@@ -52,6 +52,7 @@ from penaltyzoo.league.generation import MatchIds, Planner
 from penaltyzoo.league.meta_strategy import training_mixture
 from penaltyzoo.league.metrics import summarise
 from penaltyzoo.league.progress import league_bar, show_progress
+from penaltyzoo.league.refinement import MAX_CLOSING_ROUNDS, refinement_pairs
 from penaltyzoo.league.results import Results, take_snapshots
 from penaltyzoo.league.state import STATE_VERSION, CheckpointStore, LeagueState, initial_state
 from penaltyzoo.league.state_schema import LeagueStateSchema
@@ -246,14 +247,23 @@ class League:
                     learner.name, []).append({"generation": g, "mixture": mix})
 
     def _closing(self, backend: Backend) -> None:
-        """After the last generation: evaluate the pairs the last snapshots made."""
+        """After the last generation: evaluate the pairs the last snapshots made, then, with
+        ``refine_trials``, the Nash support's pairs, a round at a time."""
         ids: MatchIds = {}
         t0 = time.perf_counter()
-        tasks: list[Task] = self.planner.evaluations(self.state, FINAL_PHASE, 0, ids)
+        data = self.state.data
+        done = data.get("closing_rounds", 0)
+        phase = FINAL_PHASE if not done else f"{FINAL_PHASE}-{done + 1}"
+        tasks: list[Task] = self.planner.evaluations(self.state, phase, 0, ids)
         t1 = time.perf_counter()
         results = backend.map(run_task, tasks)
         t2 = time.perf_counter()
         for task, result in zip(tasks, results, strict=True):
-            self.results.apply(task, result, FINAL_PHASE, self.state.data["generation"], ids)
-        self.state.data["stage"] = "done"
+            self.results.apply(task, result, phase, data["generation"], ids)
+        # refinement rounds go on while the Nash support has pairs short of refine_trials
+        data["closing_rounds"] = done + 1
+        data["pending"] = refinement_pairs(self.state.entries, data["payoff"],
+                                           self.cfg.league.refine_trials)
+        if not data["pending"] or data["closing_rounds"] >= MAX_CLOSING_ROUNDS:
+            data["stage"] = "done"
         self._time(plan=t1 - t0, tasks=t2 - t1, apply=time.perf_counter() - t2)

@@ -115,9 +115,13 @@ class Planner:
         # keeper by keeper, in the order they first appear (the match numbering of records)
         pairs = [(k, c) for keeper in dict.fromkeys(k for k, _ in pending)
                  for k, c in pending if k == keeper]
+        payoff = state.data["payoff"]
         for keeper, kicker in pairs:
-            plan = MatchPlan(index, self.payload(by_name[kicker]),
-                             derive_seed(self.seed, "eval", keeper, kicker),
+            # a pair evaluated again (refinement) plays fresh seeds: its trials so far name them
+            done = payoff.get(keeper, {}).get(kicker, [0, 0])[0]
+            seed = (derive_seed(self.seed, "eval", keeper, kicker) if not done
+                    else derive_seed(self.seed, "eval", keeper, kicker, done))
+            plan = MatchPlan(index, self.payload(by_name[kicker]), seed,
                              self.cfg.league.eval_trials)
             ids[index] = (keeper, kicker)
             index += 1

@@ -11,6 +11,7 @@ from penaltyzoo.core.outcomes import keeper_won
 from penaltyzoo.league.config import LeagueConfig
 from penaltyzoo.league.entries import Learner, pending_pairs, snapshot_entry
 from penaltyzoo.league.generation import MatchIds
+from penaltyzoo.league.refinement import with_refinement
 from penaltyzoo.league.state import CheckpointStore, LeagueState
 from penaltyzoo.league.tasks import Task, TaskResult
 from penaltyzoo.play.match import full_record
@@ -97,4 +98,6 @@ def take_snapshots(state: LeagueState, cfg: LeagueConfig, generation: int,
             learner.checkpoint = store.write(f"{learner.label}.ckpt",
                                              store.read(learner.initial))
     store.end_generation()
-    state.data["pending"] = pending_pairs(state.entries, state.data["payoff"])
+    state.data["pending"] = with_refinement(pending_pairs(state.entries, state.data["payoff"]),
+                                            state.entries, state.data["payoff"],
+                                            cfg.league.refine_trials)
