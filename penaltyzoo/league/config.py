@@ -7,7 +7,9 @@ members are fixed entries: scripted agents, or trained ones loaded from a ``chec
 
 A generation is, for each learner, ``matches_per_generation`` matches of ``trials_per_match``
 trials against opponents the matchmaker draws; every pair of frozen entries is evaluated once
-over ``eval_trials`` trials for the payoff matrix.  Errors name the key and the valid choices.
+over ``eval_trials`` trials for the payoff matrix, and, with ``refine_trials``, the pairs where
+its Nash mixture stands again until each holds that many (:mod:`penaltyzoo.league.refinement`).
+Errors name the key and the valid choices.
 """
 
 from __future__ import annotations
