@@ -27,7 +27,8 @@ def test_the_study_reports_each_keeper_learner_as_a_best_response(tmp_path):
     out = tmp_path / "out"
     code = main(["league-study", str(_tiny(tmp_path)), "--meta", "psro,pfsp", "--seeds", "1",
                  "--generations", "2", "--shot-trials", "30", "--plan-trials", "20",
-                 "--mixture-trials", "40", "--dqn-trials", "0", "--runs", str(tmp_path / "runs"),
+                 "--mixture-trials", "40", "--fresh-trials", "50", "--dqn-trials", "0",
+                 "--runs", str(tmp_path / "runs"),
                  "--out", str(out), "--backend", "serial", "--no-progress"])
     assert code == 0
     result = json.loads((out / "league-study.json").read_text())
@@ -37,6 +38,12 @@ def test_the_study_reports_each_keeper_learner_as_a_best_response(tmp_path):
     for r in result["responses"]:
         assert r["meta"] == "psro" and 0.0 <= r["rate"] <= 1.0 and 0.0 <= r["grid_rate"] <= 1.0
         assert abs(r["gap"] - (r["rate"] - r["grid_rate"])) < 1e-12
+    # the chosen best responses measured again on --fresh-trials, not the selection's 30 and 20
+    for row in result["rows"]:
+        cached = Path(row["run_dir"]) / "league-eval"
+        for what in ("shot", "plan"):
+            (trials, _), = json.loads((cached / f"fresh-{what}-50-s1.json").read_text())
+            assert trials == 50
     text = (out / "league.md").read_text()
     assert "Each psro keeper learner as a best response" in text
     assert re.search(r"\| plans \| \d+ \|", text) and re.search(r"\| dqn \| \d+ \|", text)

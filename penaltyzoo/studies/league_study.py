@@ -49,6 +49,7 @@ class Budget:
     mixture_trials: int = 4000
     dqn_trials: int | None = None        # None: what the league's main keeper learner had
     dqn_eval_trials: int = 2000
+    fresh_trials: int | None = None      # None: as many as chose each best response
 
 
 def study_config(path: str | Path, meta: str, seed: int, generations: int | None = None
@@ -133,6 +134,7 @@ def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: 
                                    mixture_trials=budget.mixture_trials,
                                    dqn_trials=budget.dqn_trials,
                                    dqn_eval_trials=budget.dqn_eval_trials, seed=seed,
+                                   fresh_trials=budget.fresh_trials,
                                    backend=backend, progress=progress)
                 row = _row(cfg, meta, seed, run_dir, nash_conv_table(m), summary)
                 rows.append(row)

@@ -30,6 +30,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="trials of each run-up plan against the Nash kicker (default 2000)")
     p.add_argument("--mixture-trials", type=int, default=4000,
                    help="trials of the Nash keeper against the Nash kicker (default 4000)")
+    p.add_argument("--fresh-trials", type=int, help="trials that measure each chosen best "
+                   "response again (default: as many as chose it)")
     p.add_argument("--dqn-trials", type=int, help="training budget of the fresh keeper "
                    "(default: what the league's main keeper learner had; 0: none)")
     p.add_argument("--dqn-eval-trials", type=int, default=2000,
@@ -42,8 +44,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Measure, print the table, write the JSON and the markdown into the league folder."""
-    for name in ("shot_trials", "plan_trials", "mixture_trials", "dqn_eval_trials"):
-        if getattr(args, name) < 1:
+    for name in ("shot_trials", "plan_trials", "mixture_trials", "dqn_eval_trials",
+                 "fresh_trials"):
+        if getattr(args, name) is not None and getattr(args, name) < 1:
             raise ValueError(f"--{name.replace('_', '-')} must be at least 1, got "
                              f"{getattr(args, name)}")
     with make_backend(args.backend, args.workers) as backend:
@@ -51,7 +54,8 @@ def run(args: argparse.Namespace) -> int:
                            plan_trials=args.plan_trials, mixture_trials=args.mixture_trials,
                            dqn_trials=args.dqn_trials, dqn_eval_trials=args.dqn_eval_trials,
                            seed=args.seed, backend=backend,
-                           progress=False if args.no_progress else None)
+                           progress=False if args.no_progress else None,
+                           fresh_trials=args.fresh_trials)
     t = nash_conv_table(m)
     prov = provenance(command_line(), args.seed)
     print(f"league {m['run_dir']}")

@@ -35,6 +35,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--shot-trials", type=int, default=2000)
     p.add_argument("--plan-trials", type=int, default=2000)
     p.add_argument("--mixture-trials", type=int, default=4000)
+    p.add_argument("--fresh-trials", type=int, help="trials that measure each chosen best "
+                   "response again (default: as many as chose it)")
     p.add_argument("--dqn-trials", type=int, help="the fresh keeper's training budget "
                    "(default: the league's learner's; 0: none)")
     p.add_argument("--dqn-eval-trials", type=int, default=2000)
@@ -52,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
                                                               .resolved_env())
                   for c in args.configs}
     budget = Budget(args.shot_trials, args.plan_trials, args.mixture_trials, args.dqn_trials,
-                    args.dqn_eval_trials)
+                    args.dqn_eval_trials, args.fresh_trials)
     with make_backend(args.backend, args.workers) as backend:
         result = run_league_study(args.configs, seeds, args.runs, metas, args.generations,
                                   budget, backend,
