@@ -4,7 +4,7 @@ penaltyzoo/envs/manual.py; the Parallel API's module docstring; each scenario's 
 rerun this after changing them:
 
     python docs/make_pages.py            # needs the render extra (pygame-ce, Pillow)
-    python docs/make_pages.py --no-gifs  # the pages only
+    python docs/make_pages.py --no-gifs  # the pages only, linking the GIFs already rendered
 """
 
 from __future__ import annotations
@@ -133,12 +133,18 @@ def _page(name: str, title: str, body: str, image: str) -> None:
     print(f"wrote {OUT / (name + '.md')}")
 
 
+def _existing_gif(make, *args) -> str:
+    """--no-gifs: link the GIF an earlier run rendered (its name is the last argument)."""
+    name = args[-1]
+    return f"![{name}](img/{name}.gif)" if (OUT / "img" / f"{name}.gif").is_file() else ""
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-gifs", action="store_true", help="the pages only")
     gifs = not parser.parse_args(argv).no_gifs
     (OUT / "img").mkdir(parents=True, exist_ok=True)
-    image = (lambda make, *a: make(*a)) if gifs else (lambda make, *a: "")
+    image = (lambda make, *a: make(*a)) if gifs else _existing_gif
     _page("penalty-v0", "Penalty-v0 (AEC and Parallel)",
           rst_to_markdown(MANUAL) + "\n## The Parallel API\n\n"
           + rst_to_markdown(parallel_module.__doc__ or ""),
