@@ -66,7 +66,9 @@ def test_the_verdict_says_what_the_numbers_mean_and_how_far_from_v_grid():
     assert "V_grid = 45.0% [40.0%, 50.0%]" in text and "17.0 points short of it" in text
     assert "exploitability 21.0 points" in text
     near = "\n".join(verdict_lines(summary(guaranteed=0.42), tiny_game()))
-    assert "within 5.0 points of it" in near
+    assert "3.0 points short of it, within 5.0 points" in near
+    above = "\n".join(verdict_lines(summary(guaranteed=0.47), tiny_game()))
+    assert "2.0 points above it" in above and "league-eval" in above
     assert "not measured" in "\n".join(verdict_lines(summary(), None))
     assert "no complete payoff matrix" in verdict_lines({"headline": {}})[0]
 

@@ -73,11 +73,16 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
     if gv is not None:
         lo, hi = gv.value_interval
         gap = gv.value - guaranteed
-        where = (f"within {_points(NEAR)} of it" if gap <= NEAR else
-                 f"{_points(gap)} short of it" if gap > 0 else f"{_points(gap)} above it")
+        where = (f"{_points(gap)} above it" if gap < 0 else
+                 f"{_points(gap)} short of it, within {_points(NEAR)}" if gap <= NEAR else
+                 f"{_points(gap)} short of it")
         lines.append(f"Without learning, scripted run-up plans mixed at Nash guarantee "
                      f"V_grid = {_pct(gv.value)} [{_pct(lo)}, {_pct(hi)}] in this game "
-                     f"(`{gv.name}`, {shipped_doc(gv)}): the league's Nash keeper is {where}.")
+                     f"(`{gv.name}`, {shipped_doc(gv)}): the league's Nash keeper is {where}. "
+                     "Its guarantee is read from the league's own evaluation trials, which "
+                     "also chose its mixture, so it leans high; `penaltyzoo league-eval "
+                     f"RUN_DIR` measures it again on fresh trials against every {probed} and "
+                     "independent best responses (NashConv).")
     else:
         lines.append("This game's value without learning (V_grid) is not measured: run "
                      "`penaltyzoo game-value CONFIG` to set the league beside it.")
