@@ -111,4 +111,7 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
     t = meta_table(rows, tiny_game())            # V_grid 45%: at least 44% and NashConv <= 3
     assert list(t["targets met"]) == ["2 of 2 seeds", "1 of 2 seeds"]
     assert t["wall time (min)"][0].startswith("1.5 [")
-    assert "reached by psro;" in targets_verdict(t)
+    verdict = targets_verdict(rows, tiny_game())
+    assert "reached by psro;" in verdict and "= 44.0%" in verdict
+    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 > 3 pp)." in verdict
+    assert "cannot be checked" in targets_verdict(rows, None)

@@ -88,15 +88,33 @@ def plot_curves(curves: pd.DataFrame, path: Path, title: str) -> Path:
     return save_figure(fig, path)
 
 
-def targets_verdict(table_: pd.DataFrame) -> str:
-    if "targets met" not in table_:
+def targets_verdict(rows: pd.DataFrame, gv: GameValue | None) -> str:
+    """Which meta-strategies meet the targets in every seed, and for each other one the seeds
+    that miss them and by what."""
+    if gv is None:
         return "No V_grid measured for this game: the targets cannot be checked."
-    full = [r["meta-strategy"] for _, r in table_.iterrows()
-            if r["targets met"].split(" of ")[0] == r["targets met"].split(" of ")[1].split()[0]]
-    reached = ", ".join(full) if full else "none"
-    return (f"Targets (the Nash keeper guarantees at least V_grid - 1 point against every "
-            f"pure shot, and NashConv at most 3 points, in every seed): reached by {reached}; "
-            "the others fall short in the seeds counted.")
+    floor = gv.value - GUARANTEE_SLACK
+    reached, misses = [], []
+    for meta, mine in rows.groupby("meta", sort=False):
+        why = []
+        for r in mine.sort_values("seed").to_dict("records"):
+            short = []
+            if r["kicker_best_response"] < floor:
+                short.append(f"guarantees {pct(r['kicker_best_response'])} < {pct(floor)}")
+            if r["nash_conv"] > NASH_CONV_MAX:
+                short.append(f"NashConv {100 * r['nash_conv']:.1f} > "
+                             f"{100 * NASH_CONV_MAX:.0f} pp")
+            if short:
+                why.append(f"seed {r['seed']} " + " and ".join(short))
+        if why:
+            misses.append(f"{meta} ({'; '.join(why)})")
+        else:
+            reached.append(meta)
+    text = (f"Targets (the Nash keeper guarantees at least V_grid - 1 point = {pct(floor)} "
+            f"against every {_pure(gv)}, and NashConv at most "
+            f"{100 * NASH_CONV_MAX:.0f} points, in every seed): reached by "
+            f"{', '.join(reached) if reached else 'none'}")
+    return text + (f"; missed by {', '.join(misses)}." if misses else ".")
 
 
 def _pure(gv: GameValue | None) -> str:
@@ -139,7 +157,8 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
                          f"its best {_pure(gv)} against the Nash keeper plus the keeper's gain by "
                          "its best response found (the scripted grid or a fresh DQN) against "
                          "the Nash kicker; 0 is an exact equilibrium."), table(t),
-               paragraph(targets_verdict(t)), paragraph("Each league:"), table(_per_seed(rows))]
+               paragraph(targets_verdict(rows, gv)), paragraph("Each league:"),
+               table(_per_seed(rows))]
     if responses is not None and not responses.empty:
         blocks += [paragraph("Each psro keeper learner as a best response: every snapshot's "
                              "save rate against the kicker mixture it trained against (from the "
