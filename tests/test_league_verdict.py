@@ -66,7 +66,9 @@ def test_the_verdict_says_what_the_numbers_mean_and_how_far_from_v_grid():
     assert "V_grid = 45.0% [40.0%, 50.0%]" in text and "17.0 points short of it" in text
     assert "exploitability 21.0 points" in text
     near = "\n".join(verdict_lines(summary(guaranteed=0.42), tiny_game()))
-    assert "within 5.0 points of it" in near
+    assert "3.0 points short of it, within 5.0 points" in near
+    above = "\n".join(verdict_lines(summary(guaranteed=0.47), tiny_game()))
+    assert "2.0 points above it" in above and "league-eval" in above
     assert "not measured" in "\n".join(verdict_lines(summary(), None))
     assert "no complete payoff matrix" in verdict_lines({"headline": {}})[0]
 
@@ -109,4 +111,7 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
     t = meta_table(rows, tiny_game())            # V_grid 45%: at least 44% and NashConv <= 3
     assert list(t["targets met"]) == ["2 of 2 seeds", "1 of 2 seeds"]
     assert t["wall time (min)"][0].startswith("1.5 [")
-    assert "reached by psro;" in targets_verdict(t)
+    verdict = targets_verdict(rows, tiny_game())
+    assert "reached by psro;" in verdict and "= 44.0%" in verdict
+    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 > 3 pp)." in verdict
+    assert "cannot be checked" in targets_verdict(rows, None)
