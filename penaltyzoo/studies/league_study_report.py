@@ -41,6 +41,17 @@ def _mean_cell(stats: pd.Series, unit: str, scale: float = 100.0) -> str:
     return f"{scale * stats['mean']:.1f}{unit} (1 seed)"
 
 
+def shortfalls(league: Mapping[str, Any], gv: GameValue) -> list[str]:
+    """How one league's row misses the targets, in words; empty if it meets them."""
+    floor = gv.value - GUARANTEE_SLACK
+    short = []
+    if league["kicker_best_response"] < floor:
+        short.append(f"guarantees {pct(league['kicker_best_response'])} < {pct(floor)}")
+    if league["nash_conv"] > NASH_CONV_MAX:
+        short.append(f"NashConv {100 * league['nash_conv']:.1f} > {100 * NASH_CONV_MAX:.0f} pp")
+    return short
+
+
 def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
     """One row per meta-strategy: mean [95% t-interval over seeds] of each figure, and whether
     the targets hold in every seed."""
@@ -56,9 +67,8 @@ def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
                "Nash keeper's guaranteed save rate": _mean_cell(guar.loc[(config, meta)], "%"),
                "wall time (min)": _mean_cell(wall.loc[(config, meta)], "", 1 / 60)}
         if gv is not None:
-            ok = ((mine["kicker_best_response"] >= gv.value - GUARANTEE_SLACK)
-                  & (mine["nash_conv"] <= NASH_CONV_MAX))
-            row["targets met"] = f"{int(ok.sum())} of {len(mine)} seeds"
+            met = sum(not shortfalls(r, gv) for r in mine.to_dict("records"))
+            row["targets met"] = f"{met} of {len(mine)} seeds"
         out.append(row)
     return pd.DataFrame(out)
 
@@ -98,12 +108,7 @@ def targets_verdict(rows: pd.DataFrame, gv: GameValue | None) -> str:
     for meta, mine in rows.groupby("meta", sort=False):
         why = []
         for r in mine.sort_values("seed").to_dict("records"):
-            short = []
-            if r["kicker_best_response"] < floor:
-                short.append(f"guarantees {pct(r['kicker_best_response'])} < {pct(floor)}")
-            if r["nash_conv"] > NASH_CONV_MAX:
-                short.append(f"NashConv {100 * r['nash_conv']:.1f} > "
-                             f"{100 * NASH_CONV_MAX:.0f} pp")
+            short = shortfalls(r, gv)
             if short:
                 why.append(f"seed {r['seed']} " + " and ".join(short))
         if why:
