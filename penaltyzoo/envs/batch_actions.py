@@ -52,6 +52,34 @@ class KeeperCommands:
                                            np.array([a.angle for a in dashes]))
             self.catch = np.array([a.kind == CATCH for a in table])
             self.catch_dir = np.array([a.angle if a.kind == CATCH else np.nan for a in table])
+            self.rows = np.stack([self.ax, self.ay, self.catch.astype(np.float64),
+                                  self.catch_dir])
+        self._all: np.ndarray | None = None
+
+    def as_rows(self, actions: Any, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(index, rows)``: each keeper's command as a column of ``rows`` (ax, ay, catch,
+        catch direction), for the compiled cycle (:mod:`penaltyzoo.envs.batch_cycle`), which
+        checks the indices of a table itself."""
+        if not self.continuous:
+            if isinstance(actions, np.ndarray) and actions.dtype == np.int64 and \
+                    actions.shape == (count,):
+                return actions, self.rows
+            return indices(actions, self.size, count, "keeper action",
+                           f"keeper_actions {self.name!r}"), self.rows
+        cmd = self._continuous(actions, count)
+        if self._all is None or len(self._all) != count:
+            self._all = np.arange(count)
+        return self._all, np.stack([cmd.ax, cmd.ay, cmd.catch.astype(np.float64),
+                                    cmd.catch_dir])
+
+    def bad(self, actions: np.ndarray) -> ValueError:
+        """The error of a table's actions that are not all its indices."""
+        try:
+            indices(actions, self.size, len(actions), "keeper action",
+                    f"keeper_actions {self.name!r}")
+        except ValueError as error:
+            return error
+        return ValueError(f"keeper actions must be indices of keeper_actions {self.name!r}")
 
     def __call__(self, actions: Any, count: int) -> Commands:
         if self.continuous:

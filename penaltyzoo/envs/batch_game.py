@@ -36,14 +36,17 @@ from gymnasium.utils import seeding
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.envs.batch_actions import KeeperCommands, kicker_shots
+from penaltyzoo.envs.batch_cycle import SHAPED, SPARSE, play_cycle
 from penaltyzoo.envs.batch_infos import NUMBER_KEYS, fill_numbers, numbers_of
 from penaltyzoo.envs.batch_observations import encode_keeper, encode_kicker
 from penaltyzoo.envs.batch_rewards import BatchReward
-from penaltyzoo.envs.rewards import make_keeper_reward
+from penaltyzoo.envs.rewards import OutcomeReward, ShapedReward, make_keeper_reward
 from penaltyzoo.sim.batched import layout as L
 from penaltyzoo.sim.batched.engine import BatchedSimulator
 
 _GOAL = OUTCOMES.index("goal")
+_NO_LIMIT = np.iinfo(np.int64).max
+_REWARD_KINDS = {OutcomeReward: SPARSE, ShapedReward: SHAPED}
 
 
 class SelfPlayStep(NamedTuple):
@@ -95,12 +98,19 @@ class BatchedPenalty:
                                        game.kicker_rewards["goal"], game.kicker_rewards["other"])
         self.shot_taken = np.zeros(n, np.bool_)
         self.keeper_saw_shot = np.zeros(n, np.bool_)     # the keeper info's shot_taken
-        self.keeper_return, self.kicker_return = np.zeros(n), np.zeros(n)
+        self.returns = np.zeros((2, n))                  # both roles' returns, as rows
+        self.keeper_return, self.kicker_return = self.returns
         self.keeper_steps = np.zeros(n, np.int64)
         self._restart = np.ones(n, np.bool_)
         self._has_generator = np.zeros(n, np.bool_)
         # the record's numbers in the infos: set where a game ends, zeroed where it restarts
         self._numbers = np.zeros((len(NUMBER_KEYS), n))
+        # one compiled call a cycle (play): for the vectorised reward schemes; False plays
+        # every cycle through reset, kick and keeper_step's numpy (the reference)
+        self.fused = self.rewards.kind in _REWARD_KINDS
+        self._none = np.zeros(n, np.bool_)
+        self._first, self._no_shots = np.zeros(n, np.int64), np.zeros((2, n, 1))
+        self._all_seeded = False
 
     # ------------------------------------------------------------------ the two halves
     def reset(self, seed: int | Sequence[int | None] | None = None,
@@ -122,13 +132,17 @@ class BatchedPenalty:
             arr[mask] = 0
         self._numbers[:, mask] = 0.0
         self._restart[mask] = False
+        self._all_seeded = bool(self._has_generator.all())
 
     def kick(self, actions: Any, mask: np.ndarray | None = None) -> None:
         """The shots of the games ``mask`` (default: all), struck after the run-up (``actions``
         one a game; the others' are not read)."""
         mask = np.ones(self.n, np.bool_) if mask is None else np.asarray(mask, np.bool_)
-        if np.any(self.shot_taken[mask]):
-            raise RuntimeError("the kicker shoots once per trial: reset the game first")
+        self.strike(*self.shot_values(actions, mask), mask)
+
+    def shot_values(self, actions: Any, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The kicker actions of the games ``mask`` checked, as ``(angle_deg, power)`` arrays
+        of N (zero elsewhere)."""
         rows = np.flatnonzero(mask)
         actions = np.asarray(actions)
         if len(actions) != self.n:
@@ -137,6 +151,13 @@ class BatchedPenalty:
         angle, power = np.zeros(self.n), np.zeros(self.n)
         angle[rows], power[rows] = kicker_shots(actions[rows], self.kicker_space,
                                                 self.game.kicker_action_table, len(rows))
+        return angle, power
+
+    def strike(self, angle: np.ndarray, power: np.ndarray, mask: np.ndarray) -> None:
+        """The shots ``(angle_deg, power)`` (checked: :meth:`shot_values`) of the games
+        ``mask``, struck after the run-up."""
+        if np.any(self.shot_taken[mask]):
+            raise RuntimeError("the kicker shoots once per trial: reset the game first")
         self.sim.set_shot(angle, power, at_cycle=self.game.run_up_cycles, mask=mask)
         self.shot_taken |= mask
 
@@ -144,6 +165,9 @@ class BatchedPenalty:
         """One cycle of every game of ``mask`` (default: all) still on, each keeper taking its
         action (the others' actions are ignored but must be valid); returns both roles'
         rewards and the games' terminations and truncations."""
+        if self.fused:
+            return self.play(actions, self._none, self._none, self._no_shots, self._first, 0,
+                             mask)
         live = ~self.sim.done if mask is None else ~self.sim.done & np.asarray(mask, np.bool_)
         cmd = self.commands(actions, self.n)
         self.sim.step_accel(cmd.ax, cmd.ay, cmd.catch, cmd.catch_dir,
@@ -163,18 +187,54 @@ class BatchedPenalty:
                          self.keeper_steps, self._numbers)
         return keeper_r, kicker_r, ended & ~truncated, truncated
 
+    def play(self, keeper_actions: Any, restart: np.ndarray, kick: np.ndarray,
+             shots: np.ndarray, shot_next: np.ndarray, shot_step: int,
+             mask: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
+        """``reset(None, restart)``, then the shots of the games ``kick`` (game i's
+        ``shots[:, i, shot_next[i]]``, angle and power already checked; ``shot_next[i]`` then
+        moves on by ``shot_step``), then ``keeper_step(keeper_actions, mask)`` of the games not
+        restarted, all in one compiled call (:mod:`.batch_cycle`); returns what keeper_step
+        returns.  Only with ``fused`` (a vectorised reward scheme)."""
+        mask = ~restart if mask is None else np.asarray(mask, np.bool_) & ~restart
+        if not self._all_seeded and restart.any():
+            self.reset(None, restart)          # a game's first reset seeds its generator
+            restart = self._none
+        sim, game = self.sim, self.game
+        sim.top_up(restart | (sim.Z[L.OUTCOME] == L.NO_OUTCOME))
+        index, table = self.commands.as_rows(keeper_actions, self.n)
+        reward, ends = np.empty((2, self.n)), np.empty((2, self.n), np.bool_)
+        limit = _NO_LIMIT if game.max_cycles is None else int(game.max_cycles)
+        ok = play_cycle(sim.F, sim.Z, sim.U, sim.P, restart, kick, mask, shots, shot_next,
+                        shot_step, game.run_up_cycles, index, table, limit, self.shot_taken,
+                        self.keeper_saw_shot, self.returns, self.keeper_steps,
+                        self.rewards.previous, self._numbers, game.centre_half_width,
+                        _REWARD_KINDS[self.rewards.kind], self.rewards.table,
+                        self.rewards.scale, self.kicker_rewards, reward, ends)
+        if not ok:
+            raise self.commands.bad(index)
+        if restart is not self._none:
+            self._restart &= ~restart
+        return reward[0], reward[1], ends[0], ends[1]
+
     # ------------------------------------------------------------------ self-play
     def step(self, kicker_actions: Any, keeper_actions: Any) -> SelfPlayStep:
         """One cycle of self-play (see the module docstring): games that ended last call
         restart (their actions ignored); elsewhere a kicker that has not shot shoots, and
         every keeper acts."""
         restart = self._restart.copy()
-        if restart.any():
-            self.reset(None, restart)
         shoot = ~self.shot_taken & ~restart
-        if shoot.any():
-            self.kick(kicker_actions, shoot)
-        keeper_r, kicker_r, term, trunc = self.keeper_step(keeper_actions, ~restart)
+        if self.fused:
+            shots = self._no_shots
+            if shoot.any():
+                shots = np.stack(self.shot_values(kicker_actions, shoot))[:, :, None]
+            keeper_r, kicker_r, term, trunc = self.play(keeper_actions, restart, shoot, shots,
+                                                        self._first, 0)
+        else:
+            if restart.any():
+                self.reset(None, restart)
+            if shoot.any():
+                self.kick(kicker_actions, shoot)
+            keeper_r, kicker_r, term, trunc = self.keeper_step(keeper_actions, ~restart)
         self._restart = term | trunc
         return SelfPlayStep(self.kicker_observations(), self.keeper_observations(), kicker_r,
                             keeper_r, term, trunc, ~self.shot_taken | self._restart)

@@ -32,33 +32,49 @@ def _finite(x):
 
 
 @kernel
+def numbers_row(F, Z, i, centre_half_width, keeper_return, kicker_return, keeper_steps, out):
+    """The record numbers of game ``i`` into ``out[:, i]``."""
+    crossing = F[L.CROSS_Y, i]
+    valid = not math.isnan(crossing)
+    out[_ANGLE, i] = _finite(F[L.SHOT_ANGLE, i])
+    out[_POWER, i] = _finite(F[L.SHOT_POWER, i])
+    out[_SPEED, i] = _finite(F[L.SHOT_SPEED, i])
+    out[_CROSS, i] = _finite(crossing)
+    out[_VALID, i] = 1.0 if valid else 0.0
+    side = 0.0
+    if valid and crossing > centre_half_width:
+        side = 1.0
+    elif valid and crossing < -centre_half_width:
+        side = -1.0
+    out[_SIDE, i] = side
+    out[_KX, i], out[_KY, i] = F[L.KX, i], F[L.KY, i]
+    out[_TOUCHED, i] = 1.0 if Z[L.TOUCHED, i] != 0 else 0.0
+    out[_POST, i] = 1.0 if Z[L.HIT_POST, i] != 0 else 0.0
+    out[_TRUNC, i] = 1.0 if Z[L.TRUNCATED, i] != 0 else 0.0
+    out[_KEEPER_R, i] = keeper_return[i]
+    out[_KICKER_R, i] = kicker_return[i]
+    out[_STEPS, i] = keeper_steps[i]
+
+
+@kernel
 def fill_numbers(F, Z, rows, centre_half_width, keeper_return, kicker_return, keeper_steps,
                  out):
     """The record numbers of the games ``rows`` into ``out``."""
     for i in rows:
-        crossing = F[L.CROSS_Y, i]
-        valid = not math.isnan(crossing)
-        out[_ANGLE, i] = _finite(F[L.SHOT_ANGLE, i])
-        out[_POWER, i] = _finite(F[L.SHOT_POWER, i])
-        out[_SPEED, i] = _finite(F[L.SHOT_SPEED, i])
-        out[_CROSS, i] = _finite(crossing)
-        out[_VALID, i] = 1.0 if valid else 0.0
-        side = 0.0
-        if valid and crossing > centre_half_width:
-            side = 1.0
-        elif valid and crossing < -centre_half_width:
-            side = -1.0
-        out[_SIDE, i] = side
-        out[_KX, i], out[_KY, i] = F[L.KX, i], F[L.KY, i]
-        out[_TOUCHED, i] = 1.0 if Z[L.TOUCHED, i] != 0 else 0.0
-        out[_POST, i] = 1.0 if Z[L.HIT_POST, i] != 0 else 0.0
-        out[_TRUNC, i] = 1.0 if Z[L.TRUNCATED, i] != 0 else 0.0
-        out[_KEEPER_R, i] = keeper_return[i]
-        out[_KICKER_R, i] = kicker_return[i]
-        out[_STEPS, i] = keeper_steps[i]
+        numbers_row(F, Z, i, centre_half_width, keeper_return, kicker_return, keeper_steps,
+                    out)
+
+
+# the table's rows of each type, read out in one copy a type
+_BY_TYPE = tuple((kind, np.array([j for j, t in enumerate(NUMBER_TYPES) if t is kind]))
+                 for kind in (np.float64, np.int64, np.bool_))
 
 
 def numbers_of(table: np.ndarray) -> dict[str, np.ndarray]:
-    """The info's record numbers, each key with its type."""
-    return {key: table[j].astype(kind) for j, (key, kind) in
-            enumerate(zip(NUMBER_KEYS, NUMBER_TYPES, strict=True))}
+    """The info's record numbers, each key with its type (the rows of one fresh array a
+    type, so that no step's infos share memory with another's)."""
+    out = {}
+    for kind, rows in _BY_TYPE:
+        block = table[rows] != 0.0 if kind is np.bool_ else table[rows].astype(kind, copy=False)
+        out.update((NUMBER_KEYS[j], block[k]) for k, j in enumerate(rows))
+    return {key: out[key] for key in NUMBER_KEYS}

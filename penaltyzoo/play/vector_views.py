@@ -48,6 +48,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.batch_actions import kicker_shots
 from penaltyzoo.envs.batch_game import BatchedPenalty, seed_list
 from penaltyzoo.envs.infos import start_info
 from penaltyzoo.play.agent import build_agent
@@ -138,10 +139,9 @@ class KeeperVectorEnv(_VectorView):
                              f"gymnasium AutoresetMode of the two), got {autoreset_mode!r}")
         self.same_step = mode == AutoresetMode.SAME_STEP
         self.metadata = {**self.metadata, "autoreset_mode": mode}
-        space, n = self.games.kicker_space, self.num_envs
-        shape = (n, _BLOCK) + space.shape
-        self._queue = np.zeros(shape, space.dtype)          # shots drawn ahead, per game
-        self._next = np.full(n, _BLOCK)                     # the next one's index
+        n = self.num_envs
+        self._queue = np.zeros((2, n, _BLOCK))       # shots drawn ahead (angle, power), per game
+        self._next = np.full(n, _BLOCK)              # the next one's index
         self._ahead = np.array([callable(getattr(k, "shots", None)) for k in self.opponents])
 
     def reset(self, *, seed: Any = None, options: dict | None = None):
@@ -149,17 +149,24 @@ class KeeperVectorEnv(_VectorView):
         for i, s in enumerate(seed_list(seed, self.num_envs)):
             if s is not None:
                 self._next[i] = _BLOCK               # a rebuilt kicker: its shots anew
-        self.games.kick(self._shots(np.ones(self.num_envs, np.bool_)))
+        every = np.ones(self.num_envs, np.bool_)
+        self.games.strike(*self._shots(every), every)
         return self.games.keeper_observations(), self._infos()
 
     def step(self, actions: Any):
         if self.same_step:
             return self._step_same(actions)
-        restart, g = self._autoreset.copy(), self.games
+        restart, g = self._autoreset, self.games
+        if g.fused and self._ahead.all():            # one compiled call: see BatchedPenalty.play
+            self._draw(np.flatnonzero(restart & (self._next >= _BLOCK)))
+            reward, _, terminated, truncated = g.play(actions, restart, restart, self._queue,
+                                                      self._next, 1)
+            self._autoreset = terminated | truncated
+            return g.keeper_observations(), reward, terminated, truncated, self._infos()
         reward, _, terminated, truncated = g.keeper_step(actions, ~restart)
         if restart.any():
             g.reset(None, restart)
-            g.kick(self._shots(restart), restart)
+            g.strike(*self._shots(restart), restart)
         obs = g.keeper_observations()
         ended = terminated | truncated
         for i in np.flatnonzero(ended & ~self._ahead):
@@ -184,28 +191,38 @@ class KeeperVectorEnv(_VectorView):
         final_info = g.infos(self.role)
         final_info.update({f"_{k}": ended for k in list(final_info)})
         g.reset(None, ended)
-        g.kick(self._shots(ended), ended)
+        g.strike(*self._shots(ended), ended)
         infos = self._infos()
         infos.update(final_obs=final_obs, _final_obs=ended, final_info=final_info,
                      _final_info=ended)
         return g.keeper_observations(), reward, terminated, truncated, infos
 
-    def _shots(self, mask: np.ndarray) -> np.ndarray:
-        """The kickers' actions for the games ``mask`` (a valid filler elsewhere)."""
-        rows = np.flatnonzero(mask)
-        out = np.zeros((self.num_envs,) + self._queue.shape[2:], self._queue.dtype)
-        ahead = rows[self._ahead[rows]]
-        for i in ahead[self._next[ahead] >= _BLOCK]:
-            self._queue[i] = np.asarray(self.opponents[i].shots(_BLOCK), self._queue.dtype)
+    def _draw(self, rows: np.ndarray) -> None:
+        """A new block of shots for the games ``rows`` (kickers with ``shots``), checked."""
+        g = self.games
+        for i in rows:
+            shots = self.opponents[i].shots(_BLOCK)
+            self._queue[:, i] = kicker_shots(np.asarray(shots), g.kicker_space,
+                                             g.game.kicker_action_table, _BLOCK)
             self._next[i] = 0
-        out[ahead] = self._queue[ahead, self._next[ahead]]
+
+    def _shots(self, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The kickers' shots ``(angle_deg, power)`` for the games ``mask`` (0 elsewhere)."""
+        rows = np.flatnonzero(mask)
+        angle, power = np.zeros(self.num_envs), np.zeros(self.num_envs)
+        ahead = rows[self._ahead[rows]]
+        self._draw(ahead[self._next[ahead] >= _BLOCK])
+        angle[ahead], power[ahead] = self._queue[:, ahead, self._next[ahead]]
         self._next[ahead] += 1
         others = rows[~self._ahead[rows]]
         if len(others):
             obs, states = self.games.kicker_observations(), self.games.sim
-            for i in others:
-                out[i] = self.opponents[i].act(obs[i], start_info(states.state(i)))
-        return out
+            actions = [self.opponents[i].act(obs[i], start_info(states.state(i)))
+                       for i in others]
+            angle[others], power[others] = kicker_shots(
+                np.asarray(actions), self.games.kicker_space,
+                self.games.game.kicker_action_table, len(others))
+        return angle, power
 
 
 class KickerVectorEnv(_VectorView):

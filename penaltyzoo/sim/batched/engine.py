@@ -68,8 +68,8 @@ class BatchedSimulator:
         self.P = L.preset_params(preset, self.noise)
         self.streams = L.uses_stream(preset, self.noise)
         self.block = max(int(block), 2 * _PER_CYCLE)
-        self.F = np.zeros((L.NF, self.n), np.float64)
-        self.Z = np.zeros((L.NI, self.n), np.int64)
+        self.F = np.zeros((L.NF, self.n), np.float64, order="F")
+        self.Z = np.zeros((L.NI, self.n), np.int64, order="F")
         self.U = np.zeros((self.n, self.block if self.streams else 1), np.float64)
         self.Z[L.U_INDEX] = self.block
         self.generators: list[np.random.Generator | None] = [None] * self.n
@@ -94,7 +94,7 @@ class BatchedSimulator:
                     self.generators[i] = generators[i]
                     self.Z[L.U_INDEX, i] = self.block      # a new stream: nothing buffered
         ys = np.broadcast_to(np.asarray(keeper_y, np.float64), (self.n,))
-        self._top_up(mask)
+        self.top_up(mask)
         reset_all(self.F, self.Z, self.U, self.P, mask, np.ascontiguousarray(ys))
 
     def reset_uniforms(self, uniforms: np.ndarray, mask: np.ndarray | None = None,
@@ -154,7 +154,7 @@ class BatchedSimulator:
         (NaN: at the ball)."""
         active = self._mask(mask)
         if self.streams:
-            self._top_up(active & (self.Z[L.OUTCOME] == L.NO_OUTCOME))
+            self.top_up(active & (self.Z[L.OUTCOME] == L.NO_OUTCOME))
         step_all(self.F, self.Z, self.U, self.P, active, np.ascontiguousarray(ax, np.float64),
                  np.ascontiguousarray(ay, np.float64),
                  self._catch_none if catch is None else np.ascontiguousarray(catch, np.bool_),
@@ -169,7 +169,7 @@ class BatchedSimulator:
             raise ValueError(f"mask must have shape ({self.n},), got {mask.shape}")
         return mask
 
-    def _top_up(self, mask: np.ndarray) -> None:
+    def top_up(self, mask: np.ndarray) -> None:
         """Every trial of ``mask`` with at least a cycle's uniforms in its buffer: the rest of
         the buffer moved to its front, the tail drawn from the trial's generator."""
         if not self.streams:

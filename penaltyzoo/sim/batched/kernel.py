@@ -46,6 +46,8 @@ from penaltyzoo.sim.batched.layout import (
     P_PLAYER_RAND,
     P_PLAYER_VMAX,
     SAVE,
+    SHOT_ANGLE,
+    SHOT_POWER,
     SHOT_SET,
     SHOT_SPEED,
     TIMEOUT,
@@ -175,19 +177,33 @@ def catch_one(F, Z, U, P, i, direction):
 
 
 @kernel
+def step_trial(F, Z, U, P, i, dash_ax, dash_ay, catch, catch_dir, max_cycles):
+    """One cycle of live trial ``i`` with its keeper's command (a dash acceleration, or a catch
+    ``catch_dir`` off the body); at ``max_cycles`` (the env's limit) a truncated timeout."""
+    if catch:
+        catch_one(F, Z, U, P, i, catch_dir)
+    else:
+        step_one(F, Z, U, P, i, dash_ax, dash_ay)
+    if Z[OUTCOME, i] == NO_OUTCOME and Z[CYCLE, i] >= max_cycles:
+        Z[OUTCOME, i] = TIMEOUT
+        Z[TRUNCATED, i] = 1
+        F[CROSS_Y, i] = extrapolate(F, Z, i)
+
+
+@kernel
 def step_all(F, Z, U, P, active, dash_ax, dash_ay, catch, catch_dir, max_cycles):
     """One cycle of every trial of ``active`` still on (outcome not yet set), each with its
-    keeper's command: a dash acceleration, or (``catch[i]``) a catch ``catch_dir[i]`` off the
-    body.  A trial that reaches ``max_cycles`` (the env's limit) ends there, a truncated
-    timeout."""
+    keeper's command (:func:`step_trial`)."""
     for i in range(F.shape[1]):
-        if Z[OUTCOME, i] != NO_OUTCOME or not active[i]:
-            continue
-        if catch[i]:
-            catch_one(F, Z, U, P, i, catch_dir[i])
-        else:
-            step_one(F, Z, U, P, i, dash_ax[i], dash_ay[i])
-        if Z[OUTCOME, i] == NO_OUTCOME and Z[CYCLE, i] >= max_cycles:
-            Z[OUTCOME, i] = TIMEOUT
-            Z[TRUNCATED, i] = 1
-            F[CROSS_Y, i] = extrapolate(F, Z, i)
+        if Z[OUTCOME, i] == NO_OUTCOME and active[i]:
+            step_trial(F, Z, U, P, i, dash_ax[i], dash_ay[i], catch[i], catch_dir[i],
+                       max_cycles)
+
+
+@kernel
+def arm_shot(F, Z, i, angle_deg, power, at_cycle):
+    """``set_shot`` of trial ``i``: struck at the start of cycle ``at_cycle`` (or now)."""
+    F[SHOT_ANGLE, i] = angle_deg
+    F[SHOT_POWER, i] = power
+    Z[KICK_CYCLE, i] = max(at_cycle, Z[CYCLE, i])
+    Z[SHOT_SET, i] = 1

@@ -57,26 +57,31 @@ def draw_start(Z, U, P, i):
 
 
 @kernel
+def reset_one(F, Z, U, P, i, keeper_y):
+    """Trial ``i`` starts again: ball on the spot (or drawn), keeper at ``keeper_y`` on its
+    line, nothing kicked, no outcome.  Its stream stays where it was."""
+    u_index = Z[U_INDEX, i]
+    for k in range(NF):
+        F[k, i] = 0.0
+    for k in range(NI):
+        Z[k, i] = 0
+    Z[U_INDEX, i] = u_index
+    Z[OUTCOME, i] = NO_OUTCOME
+    F[BX, i] = P[P_PENALTY_D]
+    F[KX, i], F[KY, i] = 0.0, keeper_y
+    F[SHOT_ANGLE, i], F[SHOT_POWER, i] = math.nan, math.nan
+    F[SHOT_SPEED, i], F[CROSS_Y, i] = math.nan, math.nan
+    F[LAST_DX, i], F[LAST_DY, i] = -1.0, 0.0
+    F[POST_NX, i] = 1.0
+    if P[P_DRAWN] != 0.0:
+        x, y, vx, vy = draw_start(Z, U, P, i)
+        F[BX, i], F[BY, i], F[BVX, i], F[BVY, i] = x, y, vx, vy
+        F[BEARING, i] = math.degrees(math.atan2(-y, x))
+
+
+@kernel
 def reset_all(F, Z, U, P, mask, keeper_y):
-    """Trials ``mask`` start again: ball on the spot (or drawn), keeper at ``keeper_y[i]`` on
-    its line, nothing kicked, no outcome.  Their streams stay where they were."""
+    """Trials ``mask`` start again (:func:`reset_one`), trial i's keeper at ``keeper_y[i]``."""
     for i in range(F.shape[1]):
-        if not mask[i]:
-            continue
-        u_index = Z[U_INDEX, i]
-        for k in range(NF):
-            F[k, i] = 0.0
-        for k in range(NI):
-            Z[k, i] = 0
-        Z[U_INDEX, i] = u_index
-        Z[OUTCOME, i] = NO_OUTCOME
-        F[BX, i] = P[P_PENALTY_D]
-        F[KX, i], F[KY, i] = 0.0, keeper_y[i]
-        F[SHOT_ANGLE, i], F[SHOT_POWER, i] = math.nan, math.nan
-        F[SHOT_SPEED, i], F[CROSS_Y, i] = math.nan, math.nan
-        F[LAST_DX, i], F[LAST_DY, i] = -1.0, 0.0
-        F[POST_NX, i] = 1.0
-        if P[P_DRAWN] != 0.0:
-            x, y, vx, vy = draw_start(Z, U, P, i)
-            F[BX, i], F[BY, i], F[BVX, i], F[BVY, i] = x, y, vx, vy
-            F[BEARING, i] = math.degrees(math.atan2(-y, x))
+        if mask[i]:
+            reset_one(F, Z, U, P, i, keeper_y[i])
