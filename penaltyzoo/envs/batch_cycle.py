@@ -16,7 +16,7 @@ import math
 from penaltyzoo.envs.batch_infos import numbers_row
 from penaltyzoo.sim.batched import layout as L
 from penaltyzoo.sim.batched.jit import kernel
-from penaltyzoo.sim.batched.kernel import arm_shot, step_trial
+from penaltyzoo.sim.batched.kernel import arm_shot, refill, step_trial
 from penaltyzoo.sim.batched.reset import reset_one
 
 SPARSE, SHAPED = 0, 1           # the reward kinds the loop pays (BatchReward's vectorised two)
@@ -62,11 +62,12 @@ def valid_indices(actions, size):
 
 
 @kernel
-def play_cycle(F, Z, U, P, restart, kick, mask, shots, shot_next, shot_step, run_up, actions,
-               table, max_cycles, shot_taken, saw_shot, returns, steps, previous, numbers,
-               centre_half_width, reward_kind, reward_table, scale, kicker_table, out_reward,
-               out_ended):
-    """Game by game: a restart where ``restart``, then the kick where ``kick`` (shot
+def play_cycle(F, Z, U, P, generators, refill_at, restart, kick, mask, shots, shot_next,
+               shot_step, run_up, actions, table, max_cycles, shot_taken, saw_shot, returns,
+               steps, previous, numbers, centre_half_width, reward_kind, reward_table, scale,
+               kicker_table, out_reward, out_ended):
+    """Game by game: the random stream topped up (``BatchedSimulator.top_up``; ``refill_at``
+    -1: the preset draws none), a restart where ``restart``, then the kick where ``kick`` (shot
     ``shots[:, i, shot_next[i]]``, which then moves on by ``shot_step``), then the cycle of the
     games of ``mask`` not restarted and still on, keeper i taking ``actions[i]``, a column
     of ``table`` (dash ax, ay, catch, catch direction).  Writes both roles' rewards
@@ -75,6 +76,9 @@ def play_cycle(F, Z, U, P, restart, kick, mask, shots, shot_next, shot_step, run
     if not valid_indices(actions, table.shape[1]):
         return False
     for i in range(F.shape[1]):
+        if refill_at >= 0 and Z[L.U_INDEX, i] > refill_at and (
+                restart[i] or Z[L.OUTCOME, i] == L.NO_OUTCOME):
+            refill(U, Z, generators, i)
         out_reward[0, i], out_reward[1, i] = 0.0, 0.0
         out_ended[0, i], out_ended[1, i] = False, False
         if restart[i]:

@@ -37,7 +37,7 @@ from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.envs.aec import KEEPER, KICKER, raw_env
 from penaltyzoo.envs.batch_actions import KeeperCommands, kicker_shots
 from penaltyzoo.envs.batch_cycle import SHAPED, SPARSE, play_cycle
-from penaltyzoo.envs.batch_infos import NUMBER_KEYS, fill_numbers, numbers_of
+from penaltyzoo.envs.batch_infos import NUMBER_KEYS, fill_numbers, infos_of
 from penaltyzoo.envs.batch_observations import encode_keeper, encode_kicker
 from penaltyzoo.envs.batch_rewards import BatchReward
 from penaltyzoo.envs.rewards import OutcomeReward, ShapedReward, make_keeper_reward
@@ -200,13 +200,13 @@ class BatchedPenalty:
             self.reset(None, restart)          # a game's first reset seeds its generator
             restart = self._none
         sim, game = self.sim, self.game
-        sim.top_up(restart | (sim.Z[L.OUTCOME] == L.NO_OUTCOME))
         index, table = self.commands.as_rows(keeper_actions, self.n)
         reward, ends = np.empty((2, self.n)), np.empty((2, self.n), np.bool_)
         limit = _NO_LIMIT if game.max_cycles is None else int(game.max_cycles)
-        ok = play_cycle(sim.F, sim.Z, sim.U, sim.P, restart, kick, mask, shots, shot_next,
-                        shot_step, game.run_up_cycles, index, table, limit, self.shot_taken,
-                        self.keeper_saw_shot, self.returns, self.keeper_steps,
+        ok = play_cycle(sim.F, sim.Z, sim.U, sim.P, sim.generator_list(),
+                        sim.refill_at if sim.streams else -1, restart, kick, mask, shots,
+                        shot_next, shot_step, game.run_up_cycles, index, table, limit,
+                        self.shot_taken, self.keeper_saw_shot, self.returns, self.keeper_steps,
                         self.rewards.previous, self._numbers, game.centre_half_width,
                         _REWARD_KINDS[self.rewards.kind], self.rewards.table,
                         self.rewards.scale, self.kicker_rewards, reward, ends)
@@ -250,13 +250,8 @@ class BatchedPenalty:
         """Every game's info (:mod:`penaltyzoo.envs.infos`) as arrays: the record's numbers
         where a game has ended, their zeros elsewhere.  ``shot_taken`` is, as in the single
         env, the keeper's view of it as of its last step (the kicker's: as of its shot)."""
-        F, Z = self.sim.F, self.sim.Z
         shot = self.keeper_saw_shot if role == "keeper" else self.shot_taken
-        out = {"cycle": Z[L.CYCLE].copy(), "kicked": Z[L.KICKED] != 0,
-               "shot_taken": shot.copy(), "state": F[:8].T.copy(),
-               "outcome": Z[L.OUTCOME].copy()}
-        out.update(numbers_of(self._numbers))
-        return out
+        return infos_of(self.sim.F, self.sim.Z, shot, self._numbers)
 
     def record(self, i: int) -> dict[str, Any]:
         """Game i's trial record, as ``raw_env.last_record`` has it, once the game has ended."""

@@ -65,16 +65,42 @@ def fill_numbers(F, Z, rows, centre_half_width, keeper_return, kicker_return, ke
                     out)
 
 
-# the table's rows of each type, read out in one copy a type
-_BY_TYPE = tuple((kind, np.array([j for j, t in enumerate(NUMBER_TYPES) if t is kind]))
-                 for kind in (np.float64, np.int64, np.bool_))
+# the table's rows of each type; an info's arrays by type: (key, block, row), in the contract's
+# order (the live keys, then the record's numbers)
+_ROWS_OF = {kind: np.array([j for j, t in enumerate(NUMBER_TYPES) if t is kind], np.int64)
+            for kind in (np.float64, np.int64, np.bool_)}
+_LIVE = (("cycle", 1, 0), ("kicked", 2, 0), ("shot_taken", 2, 1), ("state", 3, 0),
+         ("outcome", 1, 1))
+_NUMBERED = {NUMBER_KEYS[j]: (block, extra + k) for block, kind, extra in
+             ((0, np.float64, 0), (1, np.int64, 2), (2, np.bool_, 2))
+             for k, j in enumerate(_ROWS_OF[kind])}
+_LAYOUT = _LIVE + tuple((key, *_NUMBERED[key]) for key in NUMBER_KEYS)
 
 
-def numbers_of(table: np.ndarray) -> dict[str, np.ndarray]:
-    """The info's record numbers, each key with its type (the rows of one fresh array a
-    type, so that no step's infos share memory with another's)."""
-    out = {}
-    for kind, rows in _BY_TYPE:
-        block = table[rows] != 0.0 if kind is np.bool_ else table[rows].astype(kind, copy=False)
-        out.update((NUMBER_KEYS[j], block[k]) for k, j in enumerate(rows))
-    return {key: out[key] for key in NUMBER_KEYS}
+@kernel
+def info_fill(F, Z, shot, numbers, float_rows, int_rows, bool_rows, out_f, out_i, out_b,
+              out_state):
+    """Every game's info into the blocks of one type each (rows as ``_LAYOUT`` says)."""
+    for i in range(F.shape[1]):
+        for k in range(8):
+            out_state[i, k] = F[k, i]
+        out_i[0, i], out_i[1, i] = Z[L.CYCLE, i], Z[L.OUTCOME, i]
+        out_b[0, i], out_b[1, i] = Z[L.KICKED, i] != 0, shot[i]
+        for k in range(float_rows.shape[0]):
+            out_f[k, i] = numbers[float_rows[k], i]
+        for k in range(int_rows.shape[0]):
+            out_i[2 + k, i] = int(numbers[int_rows[k], i])
+        for k in range(bool_rows.shape[0]):
+            out_b[2 + k, i] = numbers[bool_rows[k], i] != 0.0
+
+
+def infos_of(F: np.ndarray, Z: np.ndarray, shot: np.ndarray, numbers: np.ndarray
+             ) -> dict[str, np.ndarray]:
+    """The info contract of every game as arrays (fresh ones each call): the engine's state
+    ``F``, ``Z``, each game's ``shot_taken`` and the record numbers' table."""
+    n = F.shape[1]
+    rows = _ROWS_OF[np.float64], _ROWS_OF[np.int64], _ROWS_OF[np.bool_]
+    blocks = (np.empty((len(rows[0]), n)), np.empty((2 + len(rows[1]), n), np.int64),
+              np.empty((2 + len(rows[2]), n), np.bool_), np.empty((n, 8)))
+    info_fill(F, Z, shot, numbers, *rows, *blocks)
+    return {key: blocks[3] if block == 3 else blocks[block][row] for key, block, row in _LAYOUT}

@@ -39,6 +39,7 @@ env in ``tests/test_sb3_vec.py``)::
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping
 from typing import Any
 
@@ -50,10 +51,11 @@ from gymnasium.vector.utils import batch_space
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.batch_actions import kicker_shots
 from penaltyzoo.envs.batch_game import BatchedPenalty, seed_list
-from penaltyzoo.envs.infos import start_info
+from penaltyzoo.envs.infos import INFO_KEYS, start_info
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.sim.batched import layout as L
 
+_MASK_KEYS = tuple(f"_{key}" for key in INFO_KEYS)
 _BLOCK = 64       # shots asked of a kicker at once
 _AUTORESET_MODES = {key: mode for mode in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
                     for key in (mode, mode.value, mode.name.lower())}
@@ -69,7 +71,7 @@ def _row(infos: Mapping[str, np.ndarray], i: int, state: Any) -> dict[str, Any]:
 def _with_masks(infos: dict[str, np.ndarray], full: np.ndarray) -> dict[str, np.ndarray]:
     """Gymnasium's vector infos: each key's ``_key`` mask, every game having every key (one
     read-only array of True shared by the masks)."""
-    infos.update({f"_{k}": full for k in list(infos)})
+    infos.update(zip(_MASK_KEYS, itertools.repeat(full)))
     return infos
 
 
@@ -143,6 +145,7 @@ class KeeperVectorEnv(_VectorView):
         self._queue = np.zeros((2, n, _BLOCK))       # shots drawn ahead (angle, power), per game
         self._next = np.full(n, _BLOCK)              # the next one's index
         self._ahead = np.array([callable(getattr(k, "shots", None)) for k in self.opponents])
+        self._all_ahead = bool(self._ahead.all())
 
     def reset(self, *, seed: Any = None, options: dict | None = None):
         self._seed(seed)
@@ -157,7 +160,7 @@ class KeeperVectorEnv(_VectorView):
         if self.same_step:
             return self._step_same(actions)
         restart, g = self._autoreset, self.games
-        if g.fused and self._ahead.all():            # one compiled call: see BatchedPenalty.play
+        if g.fused and self._all_ahead:            # one compiled call: see BatchedPenalty.play
             self._draw(np.flatnonzero(restart & (self._next >= _BLOCK)))
             reward, _, terminated, truncated = g.play(actions, restart, restart, self._queue,
                                                       self._next, 1)

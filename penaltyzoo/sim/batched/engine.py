@@ -36,9 +36,10 @@ import numpy as np
 
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.sides import side_of
+from penaltyzoo.sim.batched import jit
 from penaltyzoo.sim.batched import layout as L
 from penaltyzoo.sim.batched.dash import dash_accels
-from penaltyzoo.sim.batched.kernel import step_all
+from penaltyzoo.sim.batched.kernel import step_all, top_up_rows
 from penaltyzoo.sim.batched.reset import reset_all
 from penaltyzoo.sim.noise import Noise
 from penaltyzoo.sim.presets import Preset
@@ -68,12 +69,14 @@ class BatchedSimulator:
         self.P = L.preset_params(preset, self.noise)
         self.streams = L.uses_stream(preset, self.noise)
         self.block = max(int(block), 2 * _PER_CYCLE)
+        self.refill_at = self.block - _PER_CYCLE     # a buffer read past this is refilled
+        self.spill = np.random.default_rng(0)
         self.F = np.zeros((L.NF, self.n), np.float64, order="F")
         self.Z = np.zeros((L.NI, self.n), np.int64, order="F")
         self.U = np.zeros((self.n, self.block if self.streams else 1), np.float64)
         self.Z[L.U_INDEX] = self.block
-        self.generators: list[np.random.Generator | None] = [None] * self.n
-        self.spill = np.random.default_rng(0)
+        self.generators: list[np.random.Generator] = [self.spill] * self.n
+        self._typed: Any = None          # numba's list of the generators, made when first used
         self._catch_none = np.zeros(self.n, np.bool_)
         self._nan = np.full(self.n, math.nan)
         self.reset([np.random.default_rng(0) for _ in range(self.n)])
@@ -91,7 +94,7 @@ class BatchedSimulator:
                                  f"{len(generators)}")
             for i in np.flatnonzero(mask):
                 if generators[i] is not None:
-                    self.generators[i] = generators[i]
+                    self._set_generator(i, generators[i])
                     self.Z[L.U_INDEX, i] = self.block      # a new stream: nothing buffered
         ys = np.broadcast_to(np.asarray(keeper_y, np.float64), (self.n,))
         self.top_up(mask)
@@ -117,7 +120,7 @@ class BatchedSimulator:
             self.U[rows, w:] = self.spill.random((len(rows), self.block - w))
             self.Z[L.U_INDEX, rows] = 0
         for i in rows:
-            self.generators[i] = self.spill
+            self._set_generator(i, self.spill)
         ys = np.broadcast_to(np.asarray(keeper_y, np.float64), (self.n,))
         reset_all(self.F, self.Z, self.U, self.P, mask, np.ascontiguousarray(ys))
 
@@ -171,20 +174,20 @@ class BatchedSimulator:
 
     def top_up(self, mask: np.ndarray) -> None:
         """Every trial of ``mask`` with at least a cycle's uniforms in its buffer: the rest of
-        the buffer moved to its front, the tail drawn from the trial's generator."""
-        if not self.streams:
-            return
-        index = self.Z[L.U_INDEX]
-        for i in np.flatnonzero(mask & (index > self.block - _PER_CYCLE)):
-            gen = self.generators[i]
-            if gen is None:
-                raise ValueError(f"trial {i} draws random numbers but has no generator; "
-                                 "reset it with one")
-            j = int(index[i])
-            kept = self.block - j
-            self.U[i, :kept] = self.U[i, j:]
-            self.U[i, kept:] = gen.random(j)
-            index[i] = 0
+        the buffer moved to its front, the tail drawn from the trial's generator (in one
+        compiled loop, with numba's view of the same generators)."""
+        if self.streams:
+            top_up_rows(self.U, self.Z, self.generator_list(), mask, self.refill_at)
+
+    def generator_list(self) -> Any:
+        """The trials' generators as the compiled functions take them (:mod:`.jit`)."""
+        if self._typed is None:
+            self._typed = jit.generator_list(self.generators)
+        return self._typed
+
+    def _set_generator(self, i: int, gen: np.random.Generator) -> None:
+        self.generators[i] = gen
+        self._typed = None               # remade whole at the next top-up (one call, not N)
 
     # ------------------------------------------------------------------ reading it
     @property

@@ -34,3 +34,11 @@ def inlined(func: Callable[..., Any]) -> Callable[..., Any]:
     if ENABLED:
         return numba.njit(cache=True, inline="always")(func)
     return func
+
+
+def generator_list(generators: list) -> Any:
+    """numpy Generators as a list the compiled functions can draw from (numba's typed list,
+    whose entries share their streams with the Python objects), or the list itself."""
+    if ENABLED:
+        return numba.typed.List(generators)
+    return list(generators)

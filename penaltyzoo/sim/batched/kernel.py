@@ -53,6 +53,7 @@ from penaltyzoo.sim.batched.layout import (
     TIMEOUT,
     TOUCHED,
     TRUNCATED,
+    U_INDEX,
 )
 from penaltyzoo.sim.batched.motion import accelerate, confine_keeper, kick_accel, uniform
 from penaltyzoo.sim.batched.sweeps import after_event, post_sweep, sweep
@@ -207,3 +208,23 @@ def arm_shot(F, Z, i, angle_deg, power, at_cycle):
     F[SHOT_POWER, i] = power
     Z[KICK_CYCLE, i] = max(at_cycle, Z[CYCLE, i])
     Z[SHOT_SET, i] = 1
+
+
+@kernel
+def refill(U, Z, generators, i):
+    """Trial ``i``'s buffer: the rest moved to its front, the tail drawn from its generator."""
+    j = Z[U_INDEX, i]
+    kept = U.shape[1] - j
+    for k in range(kept):
+        U[i, k] = U[i, j + k]
+    U[i, kept:] = generators[i].random(j)
+    Z[U_INDEX, i] = 0
+
+
+@kernel
+def top_up_rows(U, Z, generators, mask, limit):
+    """``BatchedSimulator.top_up``: each trial of ``mask`` that has read past ``limit`` of its
+    buffer refills it."""
+    for i in range(U.shape[0]):
+        if mask[i] and Z[U_INDEX, i] > limit:
+            refill(U, Z, generators, i)
