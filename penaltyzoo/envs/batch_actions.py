@@ -123,5 +123,5 @@ def kicker_shots(actions: Any, space: spaces.Space, table: tuple[Action, ...], c
     if np.any(arr < low - BOX_TOLERANCE) or np.any(arr > high + BOX_TOLERANCE):
         raise ValueError(f"kicker actions {arr.tolist()} are outside the action space: angle in "
                          f"[{space.low[0]}, {space.high[0]}] deg, power in [0, {space.high[1]}]")
-    arr = np.clip(arr, low, high)
+    arr = np.minimum(np.maximum(arr, low), high)        # np.clip's, without its overhead
     return arr[:, 0], arr[:, 1]

@@ -18,6 +18,11 @@ with Gymnasium 1.x's next-step autoreset: both agents act every call, the kicker
 counting where ``kicker_to_act`` (its mask: the first cycle of a trial), the keeper's where
 the game is on; a game that ended on one call restarts on the next, whose actions it ignores.
 
+With a built-in reward scheme (``sparse``, ``shaped``) a cycle is one compiled call,
+:meth:`BatchedPenalty.play` (:mod:`penaltyzoo.envs.batch_cycle`: restarts, kicks, the keepers'
+cycle, rewards, record numbers); ``game.fused = False`` plays it through ``reset``, ``kick``
+and ``keeper_step``'s numpy instead, the reference it is tested against.
+
 For one learning role, :mod:`penaltyzoo.play.vector_views` puts this class behind Gymnasium's
 ``VectorEnv`` (``Keeper-v0``, ``Kicker-v0``; its docstring says how RLlib and SB3's ``VecEnv``
 take it).  For two learning policies (self-play), step :meth:`step` with one batch of actions

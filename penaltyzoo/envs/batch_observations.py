@@ -91,4 +91,5 @@ def encode_kicker(encoder, states: np.ndarray, cycles: np.ndarray) -> np.ndarray
     else:
         return np.stack([encoder.encode(SimState(*map(float, col)), int(c))
                          for col, c in zip(states.T, cycles, strict=True)])
-    return np.clip(np.stack(cols, 1).astype(np.float32), -1.0, 1.0)
+    obs = np.stack(cols, 1).astype(np.float32)
+    return np.minimum(np.maximum(obs, -1.0, out=obs), 1.0, out=obs)     # np.clip's

@@ -12,12 +12,13 @@ The state is a structure of arrays (:mod:`.layout`): ``sim.F[BX]`` every trial's
 trial that has ended stays as it ended (its row is skipped) until it is reset.
 
 Random streams: every trial owns a numpy ``Generator`` and draws its U(0, 1) in the scalar
-simulator's order, from a buffer the engine tops up from that generator between cycles.
-``Generator.random`` yields one double per 64-bit output whatever the block size, so the
-stream is the scalar's ``Uniforms`` exactly: a trial reset with the generator the scalar
-simulator is reset with plays the same trajectory, noise on or off, draw for draw.  That is
-the equality this engine is held to (``tests/test_batched_sim.py``), rather than agreement in
-distribution, because it is the stronger test and costs nothing at run time.
+simulator's order, from a buffer the engine tops up from that generator between cycles (in
+compiled code: numba takes the same Generator objects, as a typed list, and draws from their bit
+generators).  ``Generator.random`` yields one double per 64-bit output whatever the block size
+or the caller, so the stream is the scalar's ``Uniforms`` exactly: a trial reset with the
+generator the scalar simulator is reset with plays the same trajectory, noise on or off, draw
+for draw.  That is the equality this engine is held to (``tests/test_batched_sim.py``), rather
+than agreement in distribution, because it is the stronger test and costs nothing at run time.
 
 Bulk streams (:meth:`BatchedSimulator.reset_uniforms`): a search over many strategies wants
 the same random stream for the same replicate across strategies (common random numbers) and
