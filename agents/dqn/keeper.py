@@ -19,6 +19,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.agents.dqn.batch_acting import act_rows
 from penaltyzoo.agents.dqn.checkpoint import (
     CHECKPOINT_FORMAT,
     CHECKPOINT_VERSION,
@@ -216,6 +217,10 @@ class DQNKeeper(BaseAgent):
         if cached.__class__ is tuple:   # tied best actions: draw one each time
             return cached[int(self.rng.random() * len(cached))]
         return cached
+
+    def act_batch(self, observations: np.ndarray) -> np.ndarray:
+        """:meth:`act` for each row of N games' observations, one forward for all."""
+        return act_rows(self, observations)
 
     # ------------------------------------------------------------------ learning
 

@@ -30,12 +30,13 @@ from penaltyzoo.core.shipped_configs import find_config
 from penaltyzoo.core.toml import dump_toml, read_toml
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.options import check_env_keys
+from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.hooks import NO_HOOK, PHASE_HOOKS, hook_names, phase_hook
 
 __all__ = [
     "RUN_NAME_PATTERN", "AgentSpec", "Carry", "Config", "EnvTable", "Evaluation", "Phase",
-    "Promotion", "RunSettings", "check_env_keys", "checked_env", "config_to_dict", "dump_toml",
-    "format_validation_errors", "load_config", "parse_config",
+    "Promotion", "RunSettings", "TrainSettings", "check_env_keys", "check_kickers", "checked_env",
+    "config_to_dict", "dump_toml", "format_validation_errors", "load_config", "parse_config",
 ]
 
 
@@ -141,6 +142,17 @@ class RunSettings(_Strict):
     tensorboard: StrictBool = True                   # curves in RUN_DIR/tensorboard
 
 
+class TrainSettings(_Strict):
+    """How the trials are played.  ``envs``: games played at once, 1 (the default) the scalar
+    env one trial at a time; more plays them on the batched engine
+    (:mod:`penaltyzoo.train.batched`), the keeper acting for all games with one call a cycle
+    (it needs ``act_batch``: the DQN keepers have it) and learning from the trials in order;
+    the records, checkpoints and summary are the scalar run's.  A phase's ``remedy`` probes
+    are still played one at a time."""
+
+    envs: StrictInt = Field(1, ge=1, le=4096, description="games played at once (1: scalar)")
+
+
 class Config(_Strict):
     name: str = Field(min_length=1, pattern=RUN_NAME_PATTERN)
     description: str = ""
@@ -150,6 +162,8 @@ class Config(_Strict):
     phases: tuple[Phase, ...] = Field(min_length=1)
     evaluation: Evaluation = Evaluation()
     run: RunSettings = RunSettings()
+    # absent from a config that does not set it, so that its resolved config.toml is unchanged
+    train: TrainSettings | None = None
 
     @model_validator(mode="after")
     def _unique_phase_names(self) -> Config:
@@ -161,8 +175,25 @@ class Config(_Strict):
             raise ValueError("phases.0.remedy: the first phase has no earlier phase to probe")
         return self
 
+    @property
+    def envs(self) -> int:
+        """Games played at once (``[train] envs``; 1 without a ``[train]`` table)."""
+        return 1 if self.train is None else self.train.envs
+
     def eval_kicker(self) -> AgentSpec:
         return self.evaluation.kicker or self.phases[-1].kicker
+
+
+def check_kickers(cfg: Config, env: raw_env) -> None:
+    """Build every kicker a config names once in ``env``: a bad spec or argument is a
+    ValueError naming its key (``phases.<i>.kicker``, ``evaluation.kicker``)."""
+    specs = [p.kicker for p in cfg.phases] + [cfg.eval_kicker()]
+    for i, spec in enumerate(specs):
+        try:
+            build_agent(spec.spec, "kicker", env, 0, **spec.args)
+        except (ValueError, TypeError) as err:
+            where = f"phases.{i}.kicker" if i < len(cfg.phases) else "evaluation.kicker"
+            raise ValueError(f"{where}: {err}") from None
 
 
 def format_validation_errors(err: ValidationError) -> str:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -29,14 +30,15 @@ from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.play.match import Match, full_record
 from penaltyzoo.play.records import RecordWriter, truncate_records
 from penaltyzoo.train.agent_checkpoint import save_agent
-from penaltyzoo.train.config import Config, Phase, config_to_dict, load_config
+from penaltyzoo.train.batched import BatchedTrials, check_batched_keeper, watched
+from penaltyzoo.train.config import Config, Phase, check_kickers, config_to_dict, load_config
 from penaltyzoo.train.curriculum import PhaseProgress, Promoter
 from penaltyzoo.train.hooks import phase_hook
 from penaltyzoo.train.progress import progress_bar, tick
 from penaltyzoo.train.run_folder import RunExists, RunFolder, StopFlag, checkpoint_name
 from penaltyzoo.train.state import STATE_VERSION, TrainingState, new_state
 from penaltyzoo.train.state_checks import check_training_state
-from penaltyzoo.train.summary import EVAL_PHASE, summarise
+from penaltyzoo.train.summary import EVAL_PHASE, keeper_summary, summarise
 from penaltyzoo.train.tensorboard import Board, TrialCurves
 
 __all__ = ["EVAL_PHASE", "STATE_VERSION", "RunExists", "TrainingRun", "default_run_dir",
@@ -80,7 +82,11 @@ class TrainingRun:
         self.env = raw_env(**cfg.env)
         self.keeper = build_agent(cfg.keeper.spec, "keeper", self.env,
                                   derive_seed(self.seed, "keeper"), **cfg.keeper.args)
-        self._check_kickers()
+        check_kickers(cfg, self.env)
+        self.batched = None
+        if cfg.envs > 1:
+            check_batched_keeper(self.keeper, cfg.keeper.spec)
+            self.batched = BatchedTrials(cfg.env, cfg.envs, self.seed)
         state = self.folder.open(self._resolved(), _saved_config, new_state(self.max_trials))
         try:
             if self.folder.resumed:
@@ -91,16 +97,6 @@ class TrainingRun:
             return self._run(state)
         finally:
             self.folder.close()
-
-    def _check_kickers(self) -> None:
-        specs = [p.kicker for p in self.cfg.phases] + [self.cfg.eval_kicker()]
-        for i, spec in enumerate(specs):
-            try:
-                build_agent(spec.spec, "kicker", self.env, 0, **spec.args)
-            except (ValueError, TypeError) as err:
-                where = (f"phases.{i}.kicker" if i < len(self.cfg.phases)
-                         else "evaluation.kicker")
-                raise ValueError(f"{where}: {err}") from None
 
     def _settings(self, state: dict[str, Any]) -> None:
         """The command-line settings the run started with are kept: a resume without them
@@ -255,10 +251,10 @@ class TrainingRun:
         phase = cfg.phases[i]
         promoter = Promoter(phase, PhaseProgress.from_dict(state["phases"][i]))
         kicker = self._kicker_for("train", i)
-        match = self._match(kicker, "trial", 100)
         self.board.scalar("phase/index", i, state["trial"])
         budget = phase.max_trials if self.max_trials is None else min(
             phase.max_trials, self.max_trials)
+        match = self._match(kicker, "trial", 100, True, budget - promoter.progress.trials, 0)
         promoter.phase = phase.model_copy(update={"max_trials": budget})
         bar = progress_bar(self.progress_bar, f"{phase.name} ({i + 1}/{len(cfg.phases)})",
                            budget, promoter.progress.trials)
@@ -284,10 +280,19 @@ class TrainingRun:
                           state["trial"])
         return True
 
-    def _match(self, kicker: Agent, curves: str, window: int) -> Match:
-        """The keeper against ``kicker``, each trial's curves on the board under ``curves``."""
+    def _match(self, kicker: Agent, curves: str, window: int, learn: bool, left: int,
+               done: int) -> Match | Iterator[tuple[int, dict[str, Any]]]:
+        """The keeper against ``kicker``, each trial's curves on the board under ``curves``;
+        with ``[train] envs`` the next ``left`` trials' ``(seed, record)``, N at a time
+        (:mod:`penaltyzoo.train.batched`) in chunks ending at the checkpoints (``done``
+        trials of this stage played), the keeper learning if ``learn``."""
         hook = TrialCurves(self.board, lambda: self.state["trial"], self.keeper, curves, window)
-        return Match(self.env, self.keeper, kicker, hooks=[hook])
+        if self.batched is None:
+            return Match(self.env, self.keeper, kicker, hooks=[hook])
+        start = self.state["trial"]
+        return watched(self.batched.play(self.keeper, kicker, start, start + left,
+                                         self.cfg.run.checkpoint_every, start - done, learn),
+                       hook)
 
     def _rewind(self, trial: int) -> None:
         """Forget trials played since ``trial`` (an interrupted probe is played again)."""
@@ -301,7 +306,8 @@ class TrainingRun:
         state, n = self.state, self.cfg.evaluation.trials
         self.keeper.train(False)
         kicker = self._kicker_for("eval", 0)
-        match = self._match(kicker, "eval", max(n, 1))
+        match = self._match(kicker, "eval", max(n, 1), False, n - state["eval_trials"],
+                            state["eval_trials"])
         bar = progress_bar(self.progress_bar, "evaluation", n, state["eval_trials"])
         recent: deque = deque(maxlen=100)
         try:
@@ -325,10 +331,15 @@ class TrainingRun:
     def _should_stop(self) -> bool:
         return self.stop.due(self._since_start)
 
-    def _play(self, match: Match, phase: str, kicker: Agent, learn: bool) -> dict[str, Any]:
+    def _play(self, match: Match | Iterator[tuple[int, dict[str, Any]]], phase: str,
+              kicker: Agent, learn: bool) -> dict[str, Any]:
+        """The next trial (played now, or the batched games' next), into the records."""
         trial = self.state["trial"]
-        seed = trial_seed(self.seed, trial)
-        record = match.play(seed, learn=learn, learn_kicker=False)
+        if isinstance(match, Match):
+            seed = trial_seed(self.seed, trial)
+            record = match.play(seed, learn=learn, learn_kicker=False)
+        else:
+            seed, record = next(match)
         self.writer.append(full_record(record, run=self.dir.name, phase=phase, trial=trial,
                                        seed=seed, keeper=self.keeper.name, kicker=kicker.name))
         self.state["trial"] = trial + 1
@@ -377,11 +388,6 @@ class TrainingRun:
     def _write_summary(self) -> dict[str, Any]:
         """summary.json from the folder's records and state, and the keeper as it ended."""
         summary = summarise(self.dir, self.cfg, self.state, self.seed, self.command)
-        keeper: dict[str, Any] = {"name": self.keeper.name}
-        for key in ("stats", "diagnostics"):
-            fn = getattr(self.keeper, key, None)
-            if callable(fn):
-                keeper[key] = fn()
-        summary["keeper"] = keeper
+        summary["keeper"] = keeper_summary(self.keeper)
         self.folder.write_summary(summary)
         return summary

@@ -22,6 +22,16 @@ EVAL_PHASE = "eval"      # the records' phase of the final evaluation
 PHASE_KEYS = ("name", "trials", "passed", "failed", "trials_to_criterion", "best_streak")
 
 
+def keeper_summary(keeper: Any) -> dict[str, Any]:
+    """The keeper as it ended: its name, and its ``stats()`` and ``diagnostics()`` if any."""
+    out: dict[str, Any] = {"name": keeper.name}
+    for key in ("stats", "diagnostics"):
+        fn = getattr(keeper, key, None)
+        if callable(fn):
+            out[key] = fn()
+    return out
+
+
 def summarise(run_dir: Path, cfg: Config, state: dict[str, Any], seed: int,
               command: str = "") -> dict[str, Any]:
     """The run summary: trials per phase, pass or fail, and the final evaluation."""
