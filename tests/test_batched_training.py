@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from penaltyzoo.core.seeds import trial_seed
@@ -126,3 +127,17 @@ def test_act_batch_explores_in_warm_up():
     obs = np.zeros((4000, env.observation_space(KEEPER).shape[0]), np.float32)
     counts = np.bincount(keeper.act_batch(obs), minlength=keeper.n_actions)
     assert counts.min() > 4000 / keeper.n_actions * 0.8       # uniform, not one greedy action
+
+
+def test_the_evaluation_does_not_depend_on_how_many_games_play_it(tmp_path):
+    runs = {}
+    for n in (1, 4, 32):
+        cfg = _config(train={"envs": 8, "eval_envs": n})
+        runs[n] = TrainingRun(cfg, tmp_path / f"e{n}", progress=False).run()
+        records = _records(tmp_path / f"e{n}")
+        runs[n] = records[records.phase == "eval"]
+    np.testing.assert_array_equal(runs[4].to_numpy(), runs[32].to_numpy())
+    # and a scalar evaluation (eval_envs = 1) plays the same trials, to rounding
+    floats = runs[1].select_dtypes("float").columns
+    pd.testing.assert_frame_equal(runs[1].drop(columns=floats), runs[32].drop(columns=floats))
+    np.testing.assert_allclose(runs[1][floats], runs[32][floats], rtol=1e-9, atol=1e-9)

@@ -147,10 +147,14 @@ class TrainSettings(_Strict):
     env one trial at a time; more plays them on the batched engine
     (:mod:`penaltyzoo.train.batched`), the keeper acting for all games with one call a cycle
     (it needs ``act_batch``: the DQN keepers have it) and learning from the trials in order;
-    the records, checkpoints and summary are the scalar run's.  A phase's ``remedy`` probes
-    are still played one at a time."""
+    the records, checkpoints and summary are the scalar run's.  ``eval_envs``: the same for
+    the final greedy evaluation (default ``envs``), whose records do not depend on it (a
+    greedy keeper plays trial t alike in any game).  A phase's ``remedy`` probes are still
+    played one at a time."""
 
-    envs: StrictInt = Field(1, ge=1, le=4096, description="games played at once (1: scalar)")
+    envs: StrictInt = Field(1, ge=1, le=4096, description="games trained at once (1: scalar)")
+    eval_envs: StrictInt | None = Field(None, ge=1, le=4096,
+                                        description="games evaluated at once (default: envs)")
 
 
 class Config(_Strict):
@@ -179,6 +183,12 @@ class Config(_Strict):
     def envs(self) -> int:
         """Games played at once (``[train] envs``; 1 without a ``[train]`` table)."""
         return 1 if self.train is None else self.train.envs
+
+    @property
+    def eval_envs(self) -> int:
+        """Games evaluated at once (``[train] eval_envs``, default ``envs``)."""
+        return self.envs if self.train is None or self.train.eval_envs is None else (
+            self.train.eval_envs)
 
     def eval_kicker(self) -> AgentSpec:
         return self.evaluation.kicker or self.phases[-1].kicker

@@ -83,10 +83,11 @@ class TrainingRun:
         self.keeper = build_agent(cfg.keeper.spec, "keeper", self.env,
                                   derive_seed(self.seed, "keeper"), **cfg.keeper.args)
         check_kickers(cfg, self.env)
-        self.batched = None
-        if cfg.envs > 1:
+        sizes = {True: cfg.envs, False: cfg.eval_envs}        # training, evaluation
+        built = {n: BatchedTrials(cfg.env, n, self.seed) for n in set(sizes.values()) if n > 1}
+        self.batched = {learn: built.get(n) for learn, n in sizes.items()}
+        if any(self.batched.values()):
             check_batched_keeper(self.keeper, cfg.keeper.spec)
-            self.batched = BatchedTrials(cfg.env, cfg.envs, self.seed)
         state = self.folder.open(self._resolved(), _saved_config, new_state(self.max_trials))
         try:
             if self.folder.resumed:
@@ -287,12 +288,12 @@ class TrainingRun:
         (:mod:`penaltyzoo.train.batched`) in chunks ending at the checkpoints (``done``
         trials of this stage played), the keeper learning if ``learn``."""
         hook = TrialCurves(self.board, lambda: self.state["trial"], self.keeper, curves, window)
-        if self.batched is None:
+        games = self.batched[learn]
+        if games is None:
             return Match(self.env, self.keeper, kicker, hooks=[hook])
         start = self.state["trial"]
-        return watched(self.batched.play(self.keeper, kicker, start, start + left,
-                                         self.cfg.run.checkpoint_every, start - done, learn),
-                       hook)
+        return watched(games.play(self.keeper, kicker, start, start + left,
+                                  self.cfg.run.checkpoint_every, start - done, learn), hook)
 
     def _rewind(self, trial: int) -> None:
         """Forget trials played since ``trial`` (an interrupted probe is played again)."""
