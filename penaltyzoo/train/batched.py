@@ -20,6 +20,10 @@ them:
   stopped inside a chunk resumes correctly (every trial recorded once), though not
   bit-identically: its kicker has drawn the shots of the trials in flight.
 
+What differs from a scalar run is the lag: trial ``t`` starts before the keeper has learnt
+from the up to N - 1 trials still in flight, so the keeper that plays it is older than a scalar
+run's (and a kicker that adapts in ``end_trial`` hears of outcomes as late).
+
 The consumer stops pulling when it is done (a phase promoted, a stop asked for): the trials in
 flight are dropped and never learnt from.
 """
