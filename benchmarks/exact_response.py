@@ -1,7 +1,7 @@
 """The exact best responses of ``contested`` at full size, timed: the keeper's best of all
-7^6 blind run-ups (then the oracle) against the grid's Nash kicker (``docs/scenarios.json``),
-re-measured on fresh trials, beside the grid's value ``V_grid``; then the kicker's best pure
-shot against the keeper found.
+7^6 blind run-ups (then the oracle) against the grid's Nash kicker
+(``penaltyzoo/data/game_values/scenarios.json``), re-measured on fresh trials, beside the grid's
+value ``V_grid``; then the kicker's best pure shot against the keeper found.
 
     python benchmarks/exact_response.py [--fresh 20000] [--seed 0]
 """
@@ -11,14 +11,14 @@ from __future__ import annotations
 import argparse
 import json
 import time
-from pathlib import Path
 
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.equilibrium.exact_game import ExactGame, mix_of_labels
 from penaltyzoo.league.equilibrium.exact_keeper import keeper_best_response
 from penaltyzoo.league.equilibrium.exact_kicker import kicker_best_response
+from penaltyzoo.league.reports.verdict import GAME_VALUES
 
-DOCS = Path(__file__).resolve().parents[1] / "docs" / "scenarios.json"
+DOCS = GAME_VALUES / "scenarios.json"
 
 
 def main() -> None:

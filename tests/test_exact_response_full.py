@@ -1,19 +1,20 @@
 """The keeper's exact best response at full size (all 7^6 blind run-ups of ``contested``)
-against the grid's Nash kicker (docs/scenarios.json): measured on fresh trials, it saves at
-least the grid's value (its best plan is one of the sequences), to within both intervals."""
+against the grid's Nash kicker (penaltyzoo/data/game_values/scenarios.json): measured on fresh
+trials, it saves at least the grid's value (its best plan is one of the sequences), to within
+both intervals."""
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.equilibrium.exact_game import ExactGame, mix_of_labels
 from penaltyzoo.league.equilibrium.exact_keeper import keeper_best_response
+from penaltyzoo.league.reports.verdict import GAME_VALUES
 
-DOCS = Path(__file__).resolve().parents[1] / "docs" / "scenarios.json"
+DOCS = GAME_VALUES / "scenarios.json"
 
 
 @pytest.mark.slow

@@ -10,9 +10,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import penaltyzoo
+from penaltyzoo.cli.commands.game_value import json_path
+from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.reports.report_equilibrium import grid_best_response, shot_distribution
-from penaltyzoo.league.reports.verdict import SHIPPED, reference_value, verdict_lines
+from penaltyzoo.league.reports.verdict import (
+    GAME_VALUES,
+    SHIPPED,
+    reference_value,
+    verdict_lines,
+)
 from penaltyzoo.league.run.config import load_league_config
 from penaltyzoo.studies.league.report import meta_table, targets_verdict
 from penaltyzoo.studies.league.study import over_seeds, study_config
@@ -117,6 +125,19 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
     assert "cannot be checked" in targets_verdict(rows, None)
 
 
-def test_the_shipped_reference_values_are_found_from_the_package():
+def test_the_shipped_reference_values_are_found_from_the_package(tmp_path, monkeypatch):
     # the path is computed from the module's place in the package: a move must not lose it
     assert SHIPPED.is_file(), SHIPPED
+    # package data (setup.py), so that an installed wheel has them (.ci/wheel checks it there)
+    assert SHIPPED.parent == Path(penaltyzoo.__file__).parent / "data" / "game_values"
+    monkeypatch.chdir(tmp_path)                 # no clone's docs/ in sight
+    gv = reference_value(scenario_env("contested"))
+    assert gv is not None and gv.name == "contested"
+    assert reference_value(scenario_env("watching")).name == "watching"
+
+
+def test_game_value_writes_a_docs_page_s_json_to_the_shipped_copy(tmp_path):
+    clone_docs = GAME_VALUES.parents[2] / "docs"
+    assert json_path(clone_docs / "watching.md") == GAME_VALUES / "watching.json"
+    assert json_path(tmp_path / "contested.md") == tmp_path / "contested.json"
+    assert json_path(clone_docs / "x.md", tmp_path / "y.json") == tmp_path / "y.json"

@@ -110,7 +110,7 @@ def test_league_eval_on_a_waiting_kicker_ranges_over_the_timed_strategies(made_w
 def test_the_study_finds_watchings_v_grid_and_skips_the_shot_read_curve(tmp_path):
     gv = reference_value(study_config(CONFIG, "psro", 1).resolved_env())
     assert gv is not None and gv.name == "watching" and len(gv.kickers) == TIMED
-    assert len(gv.keepers) == 67 and 0.15 < gv.value < 0.3       # docs/watching-both.json
+    assert len(gv.keepers) == 67 and 0.15 < gv.value < 0.3       # watching-both.json
     assert not reads_shots(gv) and nash_conv_curve(None, None, gv) == []
     assert shipped_doc(gv) == "docs/watching-both.md"
     contested = reference_value(load_league_config(ROOT / "configs" / "league-small.toml")

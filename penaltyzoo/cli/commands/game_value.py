@@ -1,6 +1,9 @@
 """``penaltyzoo game-value CONFIG...``: the value of each league config's game measured without
 learning (``V_grid``), its mixtures and pure strategies, and its checks; writes
-``docs/scenarios.md`` and ``docs/scenarios.json`` (:mod:`penaltyzoo.league.game.game_value`).
+``docs/scenarios.md`` and its JSON (:mod:`penaltyzoo.league.game.game_value`).  A page of the
+clone's docs/ gets its JSON in the package's data, ``penaltyzoo/data/game_values/NAME.json``, the
+one copy a league's report reads (:mod:`penaltyzoo.league.reports.verdict`: it ships in the
+wheel); any other page gets it beside itself, unless ``--json`` says where.
 
     penaltyzoo game-value configs/league.toml configs/league-small.toml
     penaltyzoo game-value --scenario watching --out docs/watching.md
@@ -29,6 +32,7 @@ from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.game_value import FAMILIES, game_of, measure_game_value
 from penaltyzoo.league.game.value_checks import late_plans, trained_keeper, trained_kicker
 from penaltyzoo.league.reports.game_value_report import game_value_blocks
+from penaltyzoo.league.reports.verdict import GAME_VALUES
 from penaltyzoo.league.run.config import load_league_config
 from penaltyzoo.league.workers.backends import make_backend
 from penaltyzoo.train.progress import progress_line
@@ -43,8 +47,9 @@ INTRO = ("Each scenario's game measured without learning: scripted keepers (run-
 DESCRIPTION = """The value of each league config's game measured without learning (V_grid):
 scripted keepers (run-up plans, then the oracle) against every pure shot, solved as a matrix
 game, with its mixtures, its pure strategies and its checks (late dashes, a trained keeper, a
-trained watching kicker). Writes docs/scenarios.md and its .json; the measurements are kept
-under --runs, so the command resumes where it stopped."""
+trained watching kicker). Writes docs/scenarios.md and its .json (for a page of the clone's
+docs/, the package's shipped copy penaltyzoo/data/game_values/NAME.json); the measurements are
+kept under --runs, so the command resumes where it stopped."""
 
 EXAMPLES = (
     "penaltyzoo game-value configs/league.toml configs/league-small.toml",
@@ -83,7 +88,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--runs", type=Path, default=Path("runs/game-value"),
                    help="where the measurements are kept (default runs/game-value)")
     p.add_argument("--out", type=Path, default=Path("docs/scenarios.md"),
-                   help="the markdown (and its .json beside it)")
+                   help="the markdown (default docs/scenarios.md)")
+    p.add_argument("--json", type=Path, default=None,
+                   help="the measurements' JSON (default: for a page of the clone's docs/, "
+                        "the shipped penaltyzoo/data/game_values/NAME.json; else beside --out)")
     add_backend_arguments(p)
     add_progress_argument(p)
 
@@ -113,6 +121,17 @@ def _games(paths: list[Path], scenarios: list[str] = ()) -> dict[str, dict[str, 
         entry = games.setdefault(name, {"game": game, "configs": [], "learner": None})
         entry["env"] = scenario_env(name)          # with what its learners observe
     return games
+
+
+def json_path(out: Path, given: Path | None = None) -> Path:
+    """Where the JSON of the page ``out`` goes: ``given``; for a page of the clone's docs/ (the
+    folder beside the package), the shipped copy in :data:`GAME_VALUES`; else beside ``out``."""
+    if given is not None:
+        return given
+    clone_docs = GAME_VALUES.parents[2] / "docs"
+    if out.resolve().parent == clone_docs.resolve():
+        return GAME_VALUES / out.with_suffix(".json").name
+    return out.with_suffix(".json")
 
 
 def _cached(path: Path, measure) -> Any:
@@ -182,6 +201,7 @@ def run(args: argparse.Namespace) -> int:
     atomic_write_text(args.out, text)
     data = {"games": {n: gv.to_dict() for n, gv in measured.items()},
             "configs": {n: e["configs"] for n, e in games.items()}, "provenance": prov}
-    atomic_write_json(args.out.with_suffix(".json"), data)
-    print(f"written: {args.out}, {args.out.with_suffix('.json')}")
+    target = json_path(args.out, args.json)
+    atomic_write_json(target, data)
+    print(f"written: {args.out}, {target}")
     return 0

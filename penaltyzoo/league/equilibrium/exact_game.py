@@ -108,8 +108,9 @@ class ExactGame:
 
 
 def mix_of_labels(game: ExactGame, weights: Mapping[str, float]) -> np.ndarray:
-    """A kicker mixture named by shot labels (``shot[-22.6,70]``, as ``docs/scenarios.json``
-    writes them) as weights over the kicker's table."""
+    """A kicker mixture named by shot labels (``shot[-22.6,70]``, as
+    ``penaltyzoo/data/game_values/scenarios.json`` writes them) as weights over the kicker's
+    table."""
     labels = [shot_label(a.angle, a.power) for a in game.kicker_actions]
     unknown = sorted(set(weights) - set(labels))
     if unknown:

@@ -7,9 +7,10 @@ grid's best response to the same mixture.
 The grid's best response to a mixture of kicker entries needs no new trials: a frozen kicker's
 shots are the discrete shots of the scenario, so its shot distribution is read from its
 evaluation records, and each plan's save rate against the mixture is its measured row of the
-grid (docs/scenarios.json) weighted by that distribution.  A grid whose kickers are the timed
-strategies of a kicker that may wait (``watching``) cannot be read that way (a trial's shot does
-not say when, or in answer to what, it was struck), so there the estimate is not made.
+grid (penaltyzoo/data/game_values/scenarios.json) weighted by that distribution.  A grid
+whose kickers are the timed strategies of a kicker that may wait (``watching``) cannot be read
+that way (a trial's shot does not say when, or in answer to what, it was struck), so there the
+estimate is not made.
 """
 
 from __future__ import annotations

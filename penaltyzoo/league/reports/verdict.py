@@ -1,7 +1,8 @@
 """A finished league's numbers in words: what its value and exploitability mean, set beside the
-scenario's value without learning (``V_grid``, measured by ``penaltyzoo game-value`` and kept in
-``docs/scenarios.json``).  ``penaltyzoo league`` prints these lines and the report opens with
-them, so that no one has to guess whether "exploitability 0.000" is broken or perfect.
+scenario's value without learning (``V_grid``, measured by ``penaltyzoo game-value`` and shipped
+with the package in ``penaltyzoo/data/game_values/``).  ``penaltyzoo league`` prints these lines
+and the report opens with them, so that no one has to guess whether "exploitability 0.000" is
+broken or perfect.
 """
 
 from __future__ import annotations
@@ -14,14 +15,17 @@ from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.game_value import game_of
 from penaltyzoo.league.reports.game_value_report import load_game_values
 
-# the measured games that ship with the package's source, in the repository's docs/, the first
-# that holds a game its reference: contested's, then watching's, whose finer plan family
-# (``--family both``, the late dashes a watching kicker sees late or not at all) contains the
-# other and is the value a keeper can guarantee there
+# the measured games that ship with the package (package data, so that an installed wheel has
+# them too), the first that holds a game its reference: contested's, then watching's, whose finer
+# plan family (``--family both``, the late dashes a watching kicker sees late or not at all)
+# contains the other and is the value a keeper can guarantee there
 SHIPPED_NAMES = ("scenarios.json", "watching-both.json", "watching.json")
-DOCS = Path(__file__).resolve().parents[3] / "docs"     # the clone's docs/
-SHIPPED = DOCS / "scenarios.json"
-REFERENCE_PATHS = (*(Path("docs") / n for n in SHIPPED_NAMES), *(DOCS / n for n in SHIPPED_NAMES))
+GAME_VALUES = Path(__file__).resolve().parents[2] / "data" / "game_values"
+SHIPPED = GAME_VALUES / "scenarios.json"
+# a measurement of the user's own (``penaltyzoo game-value`` run in the working directory writes
+# docs/NAME.json) comes before the shipped one
+REFERENCE_PATHS = (*(Path("docs") / n for n in SHIPPED_NAMES),
+                   *(GAME_VALUES / n for n in SHIPPED_NAMES))
 # how close to V_grid a league's Nash keeper should come (issue 12's target for league-small)
 NEAR = 0.05
 
@@ -30,7 +34,8 @@ def reference_value(env_kwargs: Mapping[str, Any],
                     paths: Iterable[str | Path] = REFERENCE_PATHS) -> GameValue | None:
     """The measured ``V_grid`` of the game ``env_kwargs`` plays, from the first of ``paths``
     that holds it (the same options, less what only a learner reads; by default the working
-    directory's docs/, then the shipped ones, :data:`SHIPPED_NAMES`); None if none does."""
+    directory's docs/, then the shipped ones, :data:`SHIPPED_NAMES` in :data:`GAME_VALUES`);
+    None if none does."""
     game = game_of(env_kwargs)
     for path in paths:
         path = Path(path)

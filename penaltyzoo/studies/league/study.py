@@ -2,8 +2,8 @@
 :mod:`penaltyzoo.league.run.meta_strategy` run on a league config under several seeds at the same
 trial budget, each league's Nash mixtures measured against independent best responses
 (:func:`penaltyzoo.league.equilibrium.exploitability.measure_league`), and the figures set beside
-the game's value without learning (``V_grid``: docs/scenarios.json for ``contested``,
-docs/watching-both.json for ``watching``,
+the game's value without learning (``V_grid``, shipped in penaltyzoo/data/game_values/:
+scenarios.json for ``contested``, watching-both.json for ``watching``,
 :func:`penaltyzoo.league.reports.verdict.reference_value`).
 
     penaltyzoo league-study configs/league.toml --seeds 3
