@@ -109,3 +109,25 @@ def test_the_env_pages_have_markdown_tables_not_preformatted_grids():
         text = page.read_text(encoding="utf-8")
         assert "=====" not in text, page.name
         assert "| agent | observation space | action space |" in text, page.name
+
+
+def test_the_env_pages_are_what_the_generator_writes():
+    # the pages come from the envs' docstrings, the options objects (EnvOptions,
+    # ParallelOptions) and the Gymnasium views' signatures: a change there must regenerate them
+    module = _make_pages_module()
+    generated = module.pages(gifs=False)
+    committed = {p.stem: p.read_text(encoding="utf-8")
+                 for p in (ROOT / "docs" / "envs").glob("*.md")}
+    assert set(committed) == set(generated), "docs/envs/ has pages the generator does not write"
+    for name, text in generated.items():
+        assert committed[name] == text, (f"docs/envs/{name}.md is stale: run "
+                                         "python docs/make_pages.py --no-gifs")
+
+
+def test_the_env_page_generator_follows_the_options_and_the_views(monkeypatch):
+    module = _make_pages_module()
+    monkeypatch.setattr(module, "MANUAL", module.MANUAL.replace("``max_cycles``", "``max_ticks``"))
+    assert "`max_ticks`" in module.pages()["penalty-v0"]
+    monkeypatch.delitem(module.VIEW_ARGUMENTS, "keeper_kwargs")
+    with pytest.raises(KeyError, match="keeper_kwargs"):
+        module.view_arguments()
