@@ -30,7 +30,7 @@ def test_the_continuous_comparison_measures_the_oracles_and_states_its_verdict(t
     v = future_continuous.verdict(m)
     assert v["best_continuous"] == "future-td3" and round(v["gap_points"], 6) == 15.0
     text = "\n".join(future_continuous.section(_results(tmp_path, "continuous", m)))
-    assert "+15.0 points" in text and "is met" in text
+    assert "+15.0 pts" in text and "is met" in text
 
 
 def test_the_general_comparison_compares_with_the_oracle_on_the_same_shots(tmp_path):
@@ -45,4 +45,4 @@ def test_the_general_comparison_compares_with_the_oracle_on_the_same_shots(tmp_p
     v = future_general.verdict(m["general"]["future-general"])
     assert round(v["gap_points"], 6) == 10.0 and not v["met"]
     text = "\n".join(future_general.section(_results(tmp_path, "general", m)))
-    assert "10.0 points fewer than the oracle" in text and "not met" in text
+    assert "10.0 pts fewer than the oracle" in text and "not met" in text

@@ -64,7 +64,7 @@ def test_the_thesis_reports_each_target_on_both_seed_sets(tmp_path, monkeypatch)
             "300 (**not met**) | on seeds 1-10 only |") in text
     assert "no significant left-right difference" in text and "on held-out seeds 11-20 only" in text
     assert "Holding on one set only: intermediate reward: 25 in a row" in text
-    assert "| beyond-shaped | 98.0% [97.0%, 99.0%] | 98.0% [97.0%, 99.0%] | 100 (median" in text
+    assert "| beyond-shaped | 98.0% [97.0, 99.0] | 98.0% [97.0, 99.0] | 100 (median" in text
 
 
 def test_the_future_work_reports_every_comparison_on_the_held_out_seeds(tmp_path):
@@ -88,7 +88,7 @@ def test_the_future_work_reports_every_comparison_on_the_held_out_seeds(tmp_path
     assert ("| Continuous dash parameters: the best continuous keeper saves +10 points at "
             "power 100 | met | **not met** | on seeds 1-10 only |") in text
     assert "### SARSA and expected SARSA against Q-learning, shaped reward: held-out" in text
-    assert "+7.0 points" in text and "`future-sarsa-shaped` | 10/10 | 10/10 |" in text
+    assert "+7.0 pts" in text and "`future-sarsa-shaped` | 10/10 | 10/10 |" in text
 
 
 def test_dqfds_target_is_judged_on_each_set():

@@ -71,12 +71,12 @@ def test_the_verdict_says_what_the_numbers_mean_and_how_far_from_v_grid():
     text = "\n".join(verdict_lines(summary(), tiny_game()))
     assert "league's value is 31.0%" in text and "0% would mean" in text
     assert "guarantees 28.1%" not in text and "guarantees 28.0%" in text
-    assert "V_grid = 45.0% [40.0%, 50.0%]" in text and "17.0 points short of it" in text
-    assert "exploitability 21.0 points" in text
+    assert "V_grid = 45.0% [40.0, 50.0]" in text and "17.0 pts short of it" in text
+    assert "exploitability 21.0 pts" in text
     near = "\n".join(verdict_lines(summary(guaranteed=0.42), tiny_game()))
-    assert "3.0 points short of it, within 5.0 points" in near
+    assert "3.0 pts short of it, within 5.0 pts" in near
     above = "\n".join(verdict_lines(summary(guaranteed=0.47), tiny_game()))
-    assert "2.0 points above it" in above and "league-eval" in above
+    assert "2.0 pts above it" in above and "league-eval" in above
     assert "not measured" in "\n".join(verdict_lines(summary(), None))
     assert "no complete payoff matrix" in verdict_lines({"headline": {}})[0]
 
@@ -118,10 +118,10 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
                          "wall_seconds": [60.0, 120.0, 60.0, 60.0]})
     t = meta_table(rows, tiny_game())            # V_grid 45%: at least 44% and NashConv <= 3
     assert list(t["targets met"]) == ["2 of 2 seeds", "1 of 2 seeds"]
-    assert t["wall time (min)"][0].startswith("1.5 [")
+    assert t["wall time (min)"][0].startswith("1.50 [")
     verdict = targets_verdict(rows, tiny_game())
     assert "reached by psro;" in verdict and "= 44.0%" in verdict
-    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 > 3 pp)." in verdict
+    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 pts > 3 pts)." in verdict
     assert "cannot be checked" in targets_verdict(rows, None)
 
 

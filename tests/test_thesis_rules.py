@@ -56,10 +56,10 @@ def test_the_section_compares_each_config_with_itself_under_the_earlier_rules(tm
     assert "| oracle (physical limit, noise on) | 98.0%" in text
     for base in RULE_BASES:
         assert f"`{base}`: 40.0% under HFO's rules against 80.0% under the earlier rules " \
-               "(-40.0 points" in text
+               "(-40.0 pts" in text
     assert "a significant difference" in text
-    assert "56.7 points below the thesis's 96.7% under HFO's rules; going back to the earlier " \
-           "rules moves it by +40.0 points" in text
+    assert "56.7 pts below the thesis's 96.7% under HFO's rules; going back to the earlier " \
+           "rules moves it by +40.0 pts" in text
     assert rules_section(Results(runs=tmp_path, seeds=[1], aggs={}, by_config={}, oracle={},
                                  ceiling={}, peers=[],
                                  plan=study_plan(CONFIGS, tmp_path / "x", False))) == []

@@ -86,8 +86,9 @@ def rating(x: Any) -> str:
 
 
 def count(n: Any) -> str:
-    """A count with thousands separators: ``"12,000"``."""
-    return MISSING if missing(n) else f"{int(n):,}"
+    """A count (or a mean or median of counts, rounded) with thousands separators:
+    ``"12,000"``."""
+    return MISSING if missing(n) else f"{float(n):,.0f}"
 
 
 def decimal(x: Any, significant: int = 3) -> str:

@@ -133,25 +133,8 @@ def render_html(blocks: Sequence[Block], title: str) -> str:
 # --------------------------------------------------------------------------- formatting
 
 
-def number(x: Any, spec: str = "g") -> str:
-    """``x`` formatted by the format ``spec`` (``".1f"``, ``".2g"``...), or :data:`MISSING`."""
-    return MISSING if missing(x) else format(x, spec)
-
-
-def pct(x: Any, digits: int = 1, unit: str = "%", sign: str = "") -> str:
-    """A fraction in percent: ``pct(0.8123) == "81.2%"``; ``unit=""`` for the bare number (as
-    inside an interval's brackets), ``unit=" pp"`` for a difference in percentage points,
-    ``sign="+"`` to sign it.  :data:`MISSING` for a missing value."""
-    return MISSING if missing(x) else f"{100 * x:{sign}.{digits}f}{unit}"
-
-
-def interval(x: Any, low: Any, high: Any, unit: str) -> str:
-    """``"81.2% [77.0, 85.0]"``: a fraction and its interval in percent (the unit once)."""
-    if missing(x):
-        return MISSING
-    return f"{pct(x, 1, unit)} [{pct(low, 1, '')}, {pct(high, 1, '')}]"
-
-
+# The numbers themselves are written by penaltyzoo.analysis.numbers alone (rate, points,
+# rate_interval, rating, count, decimal, p_value): no report formats a float of its own.
 p_text = numbers.p_value         # the name the reports knew it by
 
 

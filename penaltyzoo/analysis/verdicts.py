@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import MISSING, missing, p_text, pct
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.report_kit import missing, p_text
 from penaltyzoo.analysis.side_test import TEST_NAMES
 from penaltyzoo.core.sides import LEFT, RIGHT
 
@@ -68,9 +69,7 @@ def verdict_text(row: pd.Series | dict) -> str:
 
 def _rate_text(rate: float, low: float, high: float) -> str:
     """``"61% [55, 67]"``: whole percents, the unit once."""
-    if missing(rate):
-        return MISSING
-    return f"{pct(rate, 0)} [{pct(low, 0, '')}, {pct(high, 0, '')}]"
+    return numbers.rate_interval(rate, low, high, 0)
 
 
 def _p_relation(p: float) -> str:

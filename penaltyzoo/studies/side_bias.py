@@ -22,8 +22,9 @@ import numpy as np
 import pandas as pd
 from scipy.stats import fisher_exact, spearmanr
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.analysis.figures import pyplot, save_figure
-from penaltyzoo.analysis.report_kit import markdown_table, number, pct
+from penaltyzoo.analysis.report_kit import markdown_table
 from penaltyzoo.analysis.stats import mean_ci, wilson_interval
 from penaltyzoo.analysis.tables import side_bias
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
@@ -181,13 +182,13 @@ def _summary_table(df: pd.DataFrame) -> pd.DataFrame:
         bhi, shi = min(bhi, 1.0), min(shi, 1.0)
         out.append({
             "variant": name, "role": roles[name][0], "what": roles[name][1],
-            "one-sided seeds": f"{k}/{n} ({pct(k / n)} [{pct(lo)}, {pct(hi)}])",
+            "one-sided seeds": f"{k}/{n} ({numbers.rate_interval(k / n, lo, hi)})",
             "weak left / right": f"{int((g['weak_side'] == 'left').sum())} / "
                                  f"{int((g['weak_side'] == 'right').sum())}",
-            "mean |bias index|": f"{pct(m)} [{pct(blo)}, {pct(bhi)}]",
-            "mean save rate": f"{pct(sm)} [{pct(slo)}, {pct(shi)}]",
-            "mean dead units, last layer": pct(float(g["dead_units_last"].mean())),
-            "mean top greedy action share": pct(float(g["top_action_share"].mean())),
+            "mean |bias index|": numbers.points_interval(m, blo, bhi, signed=False),
+            "mean save rate on target": numbers.rate_interval(sm, slo, shi),
+            "mean dead units, last layer": numbers.rate(float(g["dead_units_last"].mean())),
+            "mean top greedy action share": numbers.rate(float(g["top_action_share"].mean())),
         })
     return pd.DataFrame(out)
 
@@ -200,22 +201,24 @@ def _figure_bias(df: pd.DataFrame, path: Path) -> Path:
         g = df[df["variant"] == name]
         sig = g["weak_side"].isin(["left", "right"])
         jitter = np.linspace(-0.15, 0.15, len(g))
-        ax.scatter(i + jitter[~sig.to_numpy()], g["bias"][~sig], color="grey", s=18)
-        ax.scatter(i + jitter[sig.to_numpy()], g["bias"][sig], color="tab:red", s=18)
+        ax.scatter(i + jitter[~sig.to_numpy()], 100 * g["bias"][~sig], color="grey", s=18)
+        ax.scatter(i + jitter[sig.to_numpy()], 100 * g["bias"][sig], color="tab:red", s=18)
     ax.axhline(0, color="black", linewidth=0.8)
     ax.set_xticks(range(len(names)), names, rotation=20, ha="right", fontsize=8)
-    ax.set_ylabel("bias index: save rate left - right")
-    ax.set_title("side bias per seed (red: significant at 0.05)", fontsize=10)
+    ax.set_xlabel("variant (one dot a seed)")
+    ax.set_ylabel("bias index: save rate on target\nleft - right (pts)")
+    ax.set_title("Side bias per seed, each seed's evaluation trials (red: significant at 0.05)",
+                 fontsize=10)
     return save_figure(fig, path)
 
 
 def _figure_dead(df: pd.DataFrame, path: Path) -> Path:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    ax.scatter(df["dead_units_last"], df["bias"].abs(), s=14)
-    ax.set_xlabel("dead units in the last hidden layer")
-    ax.set_ylabel("|bias index|")
-    ax.set_title("dead units and one-sidedness, all runs", fontsize=10)
+    ax.scatter(100 * df["dead_units_last"], 100 * df["bias"].abs(), s=14)
+    ax.set_xlabel("dead units in the last hidden layer (%)")
+    ax.set_ylabel("|bias index| (pts)")
+    ax.set_title("Dead units and one-sidedness, every run's evaluation trials", fontsize=10)
     return save_figure(fig, path)
 
 
@@ -231,8 +234,8 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
     def summary(name: str) -> str:
         g = v(name)
         return (f"{_one_sided(g)} of {len(g)} one-sided, mean |bias index| "
-                f"{pct(float(g['bias'].abs().mean()))}, mean save rate "
-                f"{pct(float(g['save_rate'].mean()))}")
+                f"{numbers.points(float(g['bias'].abs().mean()), signed=False)}, mean save rate on "
+                f"target {numbers.rate(float(g['save_rate'].mean()))}")
 
     lines = [f"- **How often.** The thesis-faithful curriculum: {summary('baseline')}. The "
              f"keeper that learns: {summary('learning')}."]
@@ -246,8 +249,9 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
         lines.append(
             f"- **An uneven shot distribution** ({keeper} keeper, kickers 5 degrees to its "
             f"left): weak left / right {ul} / {ur}, against {bl} / {br} without the shift "
-            f"(Fisher p = {number(p_shift, '.2g')}); mean bias index "
-            f"{pct(float(u['bias'].mean()))} against {pct(float(b['bias'].mean()))}. "
+            f"(Fisher p = {numbers.p_value(p_shift)}); mean bias index "
+            f"{numbers.points(float(u['bias'].mean()))} against "
+            f"{numbers.points(float(b['bias'].mean()))}. "
             + ("The weak side follows the shots: the guess holds." if follows else
                "The weak side does not follow the shots at this number of seeds."))
     for keeper, wide in (("baseline", "wide-network"), ("learning", "learning-wide-network")):
@@ -258,10 +262,10 @@ def _findings(df, base, valid, rho, p_rho, remedy_runs, after) -> list[str]:
                       if len(top) > 2 else (math.nan, math.nan))
     lines.append(
         f"- **Collapse.** Across all {len(valid)} DQN runs, |bias index| against the share of "
-        f"dead units in the last hidden layer: Spearman's rho = {number(rho, '.2f')} "
-        f"(p = {number(p_rho, '.2g')}); "
+        f"dead units in the last hidden layer: Spearman's rho = {numbers.decimal(rho, 2)} "
+        f"(p = {numbers.p_value(p_rho)}); "
         f"against the share of states whose greedy action is the keeper's most common one: "
-        f"rho = {number(rho_top, '.2f')} (p = {number(p_top, '.2g')}). "
+        f"rho = {numbers.decimal(rho_top, 2)} (p = {numbers.p_value(p_top)}). "
         + ("A keeper that answers most states with one action saves one side's shots and few of "
            "the other's." if p_top < ALPHA and rho_top > 0 else
            "Neither association is significant at this number of runs."
@@ -299,7 +303,7 @@ def _held_out(mine: pd.DataFrame, theirs: pd.DataFrame, seeds: list[int]) -> lis
     """The summary on the study's seeds beside the held-out ones, and the findings again."""
     names = (seeds_text(seeds), f"held-out {seeds_text(sorted(set(theirs['seed'])))}")
     a, b = _summary_table(mine), _summary_table(theirs)
-    cols = ("one-sided seeds", "mean |bias index|", "mean save rate")
+    cols = ("one-sided seeds", "mean |bias index|", "mean save rate on target")
     table = pd.DataFrame({"variant": a["variant"], **{
         f"{c}, {n}": t[c] for c in cols for n, t in zip(names, (a, b), strict=True)}})
     return [f"## {names[0][0].upper()}{names[0][1:]} beside {names[1]}", "",

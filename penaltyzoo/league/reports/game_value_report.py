@@ -14,7 +14,7 @@ from typing import Any
 import pandas as pd
 
 from penaltyzoo.analysis import numbers
-from penaltyzoo.analysis.report_kit import Block, bullets, heading, interval, paragraph, pct, table
+from penaltyzoo.analysis.report_kit import Block, bullets, heading, paragraph, table
 from penaltyzoo.analysis.stats import wilson_interval
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.timed_grid import describe
@@ -45,20 +45,20 @@ WATCHING_ARGUMENT = (
 
 
 def _mix(weights: Mapping[str, float]) -> str:
-    return ", ".join(f"{k} {pct(w)}" for k, w in sorted(weights.items(), key=lambda kv: -kv[1])
-                     if w > 1e-3)
+    return ", ".join(f"{k} {numbers.rate(w)}"
+                     for k, w in sorted(weights.items(), key=lambda kv: -kv[1]) if w > 1e-3)
 
 
 def matrix_frame(gv: GameValue) -> pd.DataFrame:
     """The save rates in percent, keepers x shots, with the Nash weights of each side."""
     rate = (100 * gv.rate).round(1)
-    rate.insert(0, "Nash", [pct(gv.keeper_mix[k]) if gv.keeper_mix[k] > 1e-3 else ""
+    rate.insert(0, "Nash", [numbers.rate(gv.keeper_mix[k]) if gv.keeper_mix[k] > 1e-3 else ""
                             for k in gv.keepers])
     rate.columns = [c.replace("shot", "") for c in rate.columns]
     out = rate.reset_index()
-    nash = ["Nash", ""] + [pct(gv.kicker_mix[c]) if gv.kicker_mix[c] > 1e-3 else ""
+    nash = ["Nash", ""] + [numbers.rate(gv.kicker_mix[c]) if gv.kicker_mix[c] > 1e-3 else ""
                            for c in gv.kickers]
-    misses = ["misses", ""] + [pct(m) for m in gv.misses.sum(axis=0) / gv.n.sum(axis=0)]
+    misses = ["misses", ""] + [numbers.rate(m) for m in gv.misses.sum(axis=0) / gv.n.sum(axis=0)]
     return pd.concat([out.astype(str), pd.DataFrame([nash, misses], columns=out.columns)],
                      ignore_index=True)
 
@@ -79,7 +79,7 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
                      f"blind cycles (still moving at the kick), {len(late['rows'])} plans "
                      f"against the grid's Nash kicker, {late['trials']} trials each: the best, "
                      f"{label}, played again on fresh seeds ({n} trials), saves "
-                     f"{interval(saves / n, lo, hi, '%')}, "
+                     f"{numbers.rate_interval(saves / n, lo, hi)}, "
                      f"{numbers.points(saves / n - gv.value)} against `V_grid`")
     watcher = checks.get("watcher")
     if watcher:
@@ -87,7 +87,7 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
         rate, lo, hi = _saves(e)
         lines.append(f"a {watcher['kicker']} kicker trained from scratch against the grid's "
                      f"Nash keeper for {watcher['train_trials']} trials, then {e['trials']} "
-                     f"greedy trials: the keeper saves {interval(rate, lo, hi, '%')}, "
+                     f"greedy trials: the keeper saves {numbers.rate_interval(rate, lo, hi)}, "
                      f"{numbers.points(rate - gv.value)} against `V_grid`")
     dqn = checks.get("dqn")
     if dqn:
@@ -96,11 +96,11 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
         lines.append(f"a {dqn['keeper']} keeper trained from scratch against the grid's Nash "
                      f"kicker for {dqn['train_trials']} trials ({dqn['observation']} "
                      f"observation, the settings of {dqn['settings']}), then {e['trials']} "
-                     f"greedy trials: it saves {interval(rate, lo, hi, '%')}, "
+                     f"greedy trials: it saves {numbers.rate_interval(rate, lo, hi)}, "
                      f"{numbers.points(rate - gv.value)} against `V_grid`")
         lines.append("its save rate over training, per stretch of "
                      f"{dqn['curve'][0][0]} trials: "
-                     + ", ".join(pct(s / n, 0) for n, s in dqn["curve"]))
+                     + ", ".join(numbers.rate(s / n, 0) for n, s in dqn["curve"]))
     return lines
 
 
@@ -114,7 +114,7 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
             if any("@" in k for k in gv.keepers) else "")
     used = f" (used by {', '.join(f'`{c}`' for c in configs)})" if configs else ""
     head = [heading(level, f"`{gv.name}`{used}"),
-            paragraph(f"`V_grid` = **{interval(gv.value, lo, hi, '%')}**: the value of the "
+            paragraph(f"`V_grid` = **{numbers.rate_interval(gv.value, lo, hi)}**: the value of the "
                       f"matrix game of {len(gv.keepers)} scripted keepers (the oracle, and each "
                       f"dash held for 1 to {blind} cycles from the start of the run-up"
                       f"{late}, then the oracle) against "
@@ -130,10 +130,10 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
     facts = [f"the keeper's Nash mixture: {_mix(gv.keeper_mix)}",
              f"the kicker's Nash mixture: {_mix(gv.kicker_mix)}",
              f"the best pure keeper, {gv.best_pure_keeper[0]}, guarantees "
-             f"{pct(gv.best_pure_keeper[1])}: "
+             f"{numbers.rate(gv.best_pure_keeper[1])}: "
              f"{numbers.points_interval(*kg, signed=False)} below the value",
              f"the best pure kicker, {gv.best_pure_kicker[0]}, concedes "
-             f"{pct(gv.best_pure_kicker[1])}: "
+             f"{numbers.rate(gv.best_pure_kicker[1])}: "
              f"{numbers.points_interval(*cg, signed=False)} above the value",
              "neither side has a pure best strategy (both gaps' intervals above 0)" if gv.mixed
              else "one side's best pure strategy is within the interval of the value: the game "

@@ -27,7 +27,6 @@ from penaltyzoo.analysis.report_kit import (
     image,
     p_text,
     paragraph,
-    pct,
     present,
     render_markdown,
     table,
@@ -71,23 +70,24 @@ def _opening(s: Summary) -> list[Block]:
 def _keeper_line(what: str, t: Mapping[str, Any], bias: str | None) -> str:
     return (f"{what} `{t['entry']}`: exploitability "
             f"**{numbers.points(t['exploitability'], signed=False)}**; "
-            f"saves {pct(t['vs_nash'])} against the league's Nash kickers, "
-            f"{pct(t['worst_case'])} against the league's best kicker for it, "
-            f"{pct(t.get('worst_case_all'))} against the best of every kicker; "
+            f"saves {numbers.rate(t['vs_nash'])} against the league's Nash kickers, "
+            f"{numbers.rate(t['worst_case'])} against the league's best kicker for it, "
+            f"{numbers.rate(t.get('worst_case_all'))} against the best of every kicker; "
             f"{bias or 'no side-bias test'}")
 
 
 def _headline_lines(s: Summary) -> list[str]:
     h = s["headline"]
-    lines = [f"League value (Nash save rate of the league's game): **{pct(h['value'])}**",
+    lines = [f"League value (Nash save rate of the league's game): **{numbers.rate(h['value'])}**",
              "The league's keeper mixture guarantees "
-             f"**{pct(h.get('keeper_mix_worst_case_all'))}** against every kicker evaluated "
+             f"**{numbers.rate(h.get('keeper_mix_worst_case_all'))}** against every kicker "
+             f"evaluated "
              "(league, held-out and probe kickers): "
              f"{_gap(h.get('value'), h.get('keeper_mix_worst_case_all'))} below the value, "
              "which is what a kicker from outside the league could still take off it"]
     if s.get("scenario_check"):
         lines.append(f"Reference: the scripted oracles of the scenario check, mixed at Nash, "
-                     f"guarantee {pct(s['scenario_check']['value'])} (below)")
+                     f"guarantee {numbers.rate(s['scenario_check']['value'])} (below)")
     if h.get("latest_keeper"):
         lines.append(_keeper_line("Latest keeper", {
             "entry": h["latest_keeper"], "exploitability": h["latest_keeper_exploitability"],
@@ -102,8 +102,9 @@ def _headline_lines(s: Summary) -> list[str]:
         lines.append(f"Latest kicker `{h['latest_kicker']}`: exploitability "
                      f"**{numbers.points(h['latest_kicker_exploitability'], signed=False)}** "
                      f"(the league's best keeper "
-                     f"for it saves {pct(h['latest_kicker_worst_case'])}; the Nash keepers "
-                     f"save {pct(h.get('latest_kicker_vs_nash'))})")
+                     f"for it saves {numbers.rate(h['latest_kicker_worst_case'])}; the Nash "
+                     f"keepers "
+                     f"save {numbers.rate(h.get('latest_kicker_vs_nash'))})")
     return lines
 
 
@@ -182,14 +183,15 @@ def _history_table(hist: list[dict[str, Any]], learners: Sequence[str],
     rows = []
     for r in hist:
         row = {"gen": r["generation"], "league": f"{r['league_keepers']}x{r['league_kickers']}",
-               "value": pct(r["value"]), "mixture guarantees": pct(r["keeper_mix_worst_case_all"])}
+               "value": numbers.rate(r["value"]),
+               "mixture guarantees": numbers.rate(r["keeper_mix_worst_case_all"])}
         for name in learners:
             if f"{name}.entry" not in r:
                 continue
             row[name] = r[f"{name}.entry"]
             row[f"{name} expl."] = numbers.points(r[f"{name}.exploitability"], signed=False)
             if name in keepers:
-                row[f"{name} vs Nash"] = pct(r[f"{name}.vs_nash"])
+                row[f"{name} vs Nash"] = numbers.rate(r[f"{name}.vs_nash"])
                 row[f"{name} side bias"] = _side_cell(r, name)
         rows.append(row)
     return pd.DataFrame(rows)
@@ -198,13 +200,14 @@ def _history_table(hist: list[dict[str, Any]], learners: Sequence[str],
 def _history_said(hist: list[dict[str, Any]], keepers: Sequence[str]) -> str:
     first, last = hist[0], hist[-1]
     said = [f"From generation {first['generation']} to {last['generation']} the league's "
-            f"value went from {pct(first['value'])} to {pct(last['value'])} and what its "
-            f"keeper mixture guarantees from {pct(first['keeper_mix_worst_case_all'])} to "
-            f"{pct(last['keeper_mix_worst_case_all'])}."]
+            f"value went from {numbers.rate(first['value'])} to {numbers.rate(last['value'])} "
+            f"and what its "
+            f"keeper mixture guarantees from {numbers.rate(first['keeper_mix_worst_case_all'])} to "
+            f"{numbers.rate(last['keeper_mix_worst_case_all'])}."]
     for name in keepers:
         best = max(r[f"{name}.worst_case_all"] for r in hist if f"{name}.worst_case_all" in r)
         said.append(f"The most any latest snapshot of `{name}` guaranteed against every "
-                    f"kicker was {pct(best)}.")
+                    f"kicker was {numbers.rate(best)}.")
     return " ".join(said)
 
 
@@ -261,7 +264,7 @@ def _heatmap(payoff: Payoff, keepers: list[str], kickers: list[str], what: str,
     sub = Payoff(rate=payoff.rate.loc[keepers, kickers], n=payoff.n.loc[keepers, kickers],
                  saves=payoff.saves.loc[keepers, kickers])
     heat = payoff_heatmap(sub, path, title=f"Keeper save rate against {what}")
-    cells = sub.rate.map(lambda v: pct(v, 0)) + sub.n.map(lambda k: f" ({k})")
+    cells = sub.rate.map(lambda v: numbers.rate(v, 0)) + sub.n.map(lambda k: f" ({k})")
     cells.insert(0, "keeper", cells.index)
     return [image(heat.name, f"Keeper save rate against {what} (n = trials)"),
             table(cells.reset_index(drop=True))]
@@ -320,7 +323,7 @@ def _mix_text(names: Sequence[str], weights: Sequence[float]) -> str:
 
 def _scenario_blocks(c: Mapping[str, Any]) -> list[Block]:
     rate = pd.DataFrame(c["rate"], index=c["keepers"], columns=c["kickers"])
-    cells = rate.map(lambda v: pct(v, 0))
+    cells = rate.map(lambda v: numbers.rate(v, 0))
     cells.insert(0, "keeper", cells.index)
     miss = dict(zip(c["kickers"], c["miss_rate"], strict=True))
     mixed = ("neither side has a pure best strategy" if c["mixed"]
@@ -335,12 +338,12 @@ def _scenario_blocks(c: Mapping[str, Any]) -> list[Block]:
                   "non-goal rate."),
         table(cells.reset_index(drop=True)),
         paragraph("Miss rate (wide or post) per kicker: " + ", ".join(
-            f"{k} {pct(m, 0)}" for k, m in miss.items())),
-        paragraph(f"Nash value {pct(c['value'])}: keeper mixture "
+            f"{k} {numbers.rate(m, 0)}" for k, m in miss.items())),
+        paragraph(f"Nash value {numbers.rate(c['value'])}: keeper mixture "
                   f"{_mix_text(c['keepers'], c['keeper_mix'])}; kicker mixture "
                   f"{_mix_text(c['kickers'], c['kicker_mix'])}. The best pure keeper "
-                  f"(`{k_name}`) guarantees only {pct(k_worst)}, the best pure kicker "
-                  f"(`{c_name}`) concedes {pct(c_worst)}: **{mixed}**."),
+                  f"(`{k_name}`) guarantees only {numbers.rate(k_worst)}, the best pure kicker "
+                  f"(`{c_name}`) concedes {numbers.rate(c_worst)}: **{mixed}**."),
     ]
 
 

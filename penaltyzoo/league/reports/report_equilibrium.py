@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import Block, bullets, heading, paragraph, pct, table
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.report_kit import Block, bullets, heading, paragraph, table
 from penaltyzoo.league.equilibrium.exploitability import nash_conv_table
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.reports.exploitability_report import league_eval_blocks
@@ -100,10 +101,11 @@ def psro_rows(summary: Mapping[str, Any], state: LeagueState, records: pd.DataFr
     rows = []
     for r in best_responses(summary, state, records, gv):
         row = {"keeper": r["keeper"], "trained against": ", ".join(
-            f"{k} {w:.2f}" for k, w in sorted(r["mixture"].items(), key=lambda kv: -kv[1])),
-            "its save rate": pct(r["rate"])}
+            f"{k} {numbers.rate(w)}"
+            for k, w in sorted(r["mixture"].items(), key=lambda kv: -kv[1])),
+            "its save rate": numbers.rate(r["rate"])}
         if r["grid_plan"] is not None:
-            row["grid's best response"] = f"{r['grid_plan']} {pct(r['grid_rate'])}"
+            row["grid's best response"] = f"{r['grid_plan']} {numbers.rate(r['grid_rate'])}"
         rows.append(row)
     return pd.DataFrame(rows)
 

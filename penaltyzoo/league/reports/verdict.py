@@ -11,6 +11,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.game_value import game_of
 from penaltyzoo.league.reports.game_value_report import load_game_values
@@ -52,11 +53,12 @@ def reference_value(env_kwargs: Mapping[str, Any],
 
 
 def _pct(x: float) -> str:
-    return f"{100 * x:.1f}%"
+    return numbers.rate(x)
 
 
 def _points(x: float) -> str:
-    return f"{100 * abs(x):.1f} points"
+    """A gap whose direction the words say: unsigned."""
+    return numbers.points(abs(x), signed=False)
 
 
 def shipped_doc(gv: GameValue) -> str:
@@ -82,7 +84,7 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
                  f"{_points(gap)} short of it, within {_points(NEAR)}" if gap <= NEAR else
                  f"{_points(gap)} short of it")
         lines.append(f"Without learning, scripted run-up plans mixed at Nash guarantee "
-                     f"V_grid = {_pct(gv.value)} [{_pct(lo)}, {_pct(hi)}] in this game "
+                     f"V_grid = {numbers.rate_interval(gv.value, lo, hi)} in this game "
                      f"(`{gv.name}`, {shipped_doc(gv)}): the league's Nash keeper is {where}. "
                      "Its guarantee is read from the league's own evaluation trials, which "
                      "also chose its mixture, so it leans high; `penaltyzoo league-eval "

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from penaltyzoo.analysis.report_kit import pct
+from penaltyzoo.analysis import numbers
 from penaltyzoo.studies.future_work.parts import Comparison, StudyResults
 from penaltyzoo.studies.future_work.text import accuracy_verdict, config_table, trials_verdict
 
@@ -40,7 +40,8 @@ def section_of(learner: str) -> Callable[[StudyResults], list[str]]:
                 config_table(r, rows, ["config", "observation"]), "",
                 f"- {accuracy_verdict(fine, coarse, 'finer bins', '5 x 5 bins')}; "
                 f"{trials_verdict(fine, coarse, 'finer bins', '5 x 5 bins')}. The most accurate "
-                f"observation is {best} ({pct(r.aggs[by_obs[best]]['accuracy_mean'])}).", ""]
+                f"observation is {best} "
+                f"({numbers.rate(r.aggs[by_obs[best]]['accuracy_mean'])}).", ""]
     return section
 
 

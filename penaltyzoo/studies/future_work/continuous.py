@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.studies.future_work.parts import Comparison, MeasureContext, StudyResults
 from penaltyzoo.studies.future_work.players import (
     median,
-    pct,
     save_rate,
     scripted_keeper,
     seed_runs,
@@ -89,19 +89,19 @@ def section(r: StudyResults) -> list[str]:
              "", head, "|---" * (len(m["powers"]) + 1) + "|"]
     for label, rates in m["oracles"].items():
         lines.append(f"| {label} | " + " | ".join(
-            f"{pct(rates[str(p)]['save_rate'])} [{pct(rates[str(p)]['ci95'][0])}, "
-            f"{pct(rates[str(p)]['ci95'][1])}]" for p in m["powers"]) + " |")
+            numbers.rate_interval(rates[str(p)]["save_rate"], *rates[str(p)]["ci95"])
+            for p in m["powers"]) + " |")
     for config in CONFIGS:
         per_seed = m["learners"].get(config, {})
-        cells = [f"{pct(_median_at(per_seed, p))} ("
-                 + ", ".join(pct(v[str(p)]["save_rate"]) for v in per_seed.values()) + ")"
+        cells = [f"{numbers.rate(_median_at(per_seed, p))} ("
+                 + ", ".join(numbers.rate(v[str(p)]["save_rate"]) for v in per_seed.values()) + ")"
                  for p in m["powers"]]
         lines.append(f"| `{config}` | " + " | ".join(cells) + " |")
     v = verdict(m)
     if v["met"] is None:
         return [*lines, "", "No trained six-dash and continuous keepers to compare yet."]
     lines += ["", f"At power 100 the best continuous keeper (`{v['best_continuous']}`) saves "
-              f"{v['gap_points']:+.1f} points against the best six-dash keeper "
+              f"{numbers.points(v['gap_points'] / 100)} against the best six-dash keeper "
               f"(`{v['best_six_dash']}`): the target of +{TARGET_POINTS:g} is "
               f"{'met' if v['met'] else 'not met'}."]
     return lines

@@ -9,7 +9,7 @@ demonstrator (the oracle against left shots only) gets the side test of its eval
 
 from __future__ import annotations
 
-from penaltyzoo.analysis.report_kit import number
+from penaltyzoo.analysis import numbers
 from penaltyzoo.studies.future_work.parts import Comparison, StudyResults
 from penaltyzoo.studies.future_work.text import (
     config_table,
@@ -47,7 +47,7 @@ def _target(r: StudyResults) -> list[str]:
         verdict = trials_verdict(r.aggs[config], r.aggs[BASE], "the pre-trained keeper",
                                  "the beyond keeper")
         lines.append(f"- {n} demonstration trials: {verdict}. "
-                     f"Target (at most half, {number(base / 2, '.1f')}): "
+                     f"Target (at most half, {numbers.decimal(base / 2)}): "
                      f"{'met' if met else '**not met**'}.")
     return lines
 

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.studies.future_work.parts import Comparison, MeasureContext, StudyResults
 from penaltyzoo.studies.future_work.players import (
     median,
-    pct,
     save_rate,
     scripted_keeper,
     seed_runs,
@@ -78,7 +78,7 @@ def verdict(rows: dict[str, Any]) -> dict[str, Any]:
 
 def _rate(rows: dict[str, Any], key: str) -> str:
     values = [r[key]["save_rate"] for r in rows.values()]
-    return f"{pct(median(values))} (" + ", ".join(pct(v) for v in values) + ")"
+    return f"{numbers.rate(median(values))} (" + ", ".join(numbers.rate(v) for v in values) + ")"
 
 
 def section(r: StudyResults) -> list[str]:
@@ -95,9 +95,9 @@ def section(r: StudyResults) -> list[str]:
         lines.append(f"| `{config}` | {_rate(rows, 'keeper')} | {_rate(rows, 'oracle')} | "
                      f"{_rate(rows, 'penalties')} |")
     spec = [v["save_rate"] for v in m["specialist"].values()]
-    lines.append(f"| `{SPECIALIST}` (the penalty specialist) | | | {pct(median(spec))} ("
-                 + ", ".join(pct(v) for v in spec) + ") |")
-    lines.append(f"| oracle | | | {pct(m['oracle_penalties']['save_rate'])} |")
+    lines.append(f"| `{SPECIALIST}` (the penalty specialist) | | | {numbers.rate(median(spec))} ("
+                 + ", ".join(numbers.rate(v) for v in spec) + ") |")
+    lines.append(f"| oracle | | | {numbers.rate(m['oracle_penalties']['save_rate'])} |")
     lines.append("")
     for config, rows in m["general"].items():
         v = verdict(rows)
@@ -105,7 +105,8 @@ def section(r: StudyResults) -> list[str]:
             lines.append(f"- `{config}`: no trained run to measure.")
             continue
         gap = v["gap_points"]
-        lines.append(f"- `{config}`: over its shots the keeper saves {abs(gap):.1f} points "
+        lines.append(f"- `{config}`: over its shots the keeper saves "
+                     f"{numbers.points(abs(gap) / 100, signed=False)} "
                      f"{'fewer' if gap > 0 else 'more'} than the oracle; the target (at most "
                      f"{TARGET_POINTS:g} fewer) is {'met' if v['met'] else 'not met'}.")
     return lines

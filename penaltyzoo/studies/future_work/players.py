@@ -65,6 +65,3 @@ def seed_runs(runs: Path, config: str, seeds: list[int]) -> list[tuple[int, Path
 def median(values: list[float]) -> float:
     return statistics.median(values) if values else float("nan")
 
-
-def pct(x: float) -> str:
-    return "n/a" if x != x else f"{100 * x:.1f}%"

@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.core.files import atomic_write_text, json_default
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
 from penaltyzoo.studies.future_work.comparisons import comparisons
@@ -92,10 +93,10 @@ def _opening(r: StudyResults, command: str, oracle: dict[str, Any]) -> list[str]
             "row) as mean (median, IQR; runs that passed), greedy accuracy over 1000 evaluation "
             "trials against the thesis's [-30, 30] kicker as a mean over seeds with a 95% t "
             "interval. Physics: preset `hfo_code`, noise on.", "",
-            f"**Physical limit.** The oracle keeper saves {100 * on['save_rate']:.1f}% "
-            f"[{100 * on['ci95'][0]:.1f}%, {100 * on['ci95'][1]:.1f}%] of {on['trials']} shots "
-            f"of the thesis's kicker with noise on, "
-            f"{100 * oracle['noise_off']['save_rate']:.1f}% with noise off.", ""]
+            f"**Physical limit.** The oracle keeper saves "
+            f"{numbers.rate_interval(on['save_rate'], *on['ci95'])} of "
+            f"{numbers.count(on['trials'])} shots of the thesis's kicker with noise on, "
+            f"{numbers.rate(oracle['noise_off']['save_rate'])} with noise off.", ""]
 
 
 def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,

@@ -12,7 +12,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from penaltyzoo.analysis.report_kit import number, pct
+from penaltyzoo.analysis import numbers
 from penaltyzoo.studies.future_work.parts import StudyResults
 from penaltyzoo.studies.thesis.results import (
     accuracy_text,
@@ -50,8 +50,8 @@ def trials_verdict(a: dict[str, Any], b: dict[str, Any], name_a: str, name_b: st
         return f"{failed} never reached the criterion{passes}"
     ratio = ma / mb
     word = "fewer" if ratio < 1 else "more" if ratio > 1 else "as many"
-    return (f"{name_a} needs a median {number(ma, '.0f')} trials to the criterion, "
-            f"{name_b} {number(mb, '.0f')}: {number(ratio, '.2f')} times, {word}{passes}")
+    return (f"{name_a} needs a median {numbers.count(ma)} trials to the criterion, "
+            f"{name_b} {numbers.count(mb)}: {numbers.decimal(ratio, 2)} times, {word}{passes}")
 
 
 def accuracy_verdict(a: dict[str, Any], b: dict[str, Any], name_a: str, name_b: str) -> str:
@@ -62,11 +62,12 @@ def accuracy_verdict(a: dict[str, Any], b: dict[str, Any], name_a: str, name_b: 
     if any(math.isnan(x) for x in (da, db)):
         return f"the accuracy of {name_a} or {name_b} is not measured"
     overlap = not (la > hb or lb > ha) or any(math.isnan(x) for x in (la, ha, lb, hb))
-    diff = pct(da - db, sign="+", unit=" points")
+    diff = numbers.points(da - db)
     verdict = ("the 95% intervals overlap: no difference shown at these seeds" if overlap
                else f"the intervals are apart: {name_a if da > db else name_b} is the more "
                "accurate")
-    return (f"accuracy {pct(da)} for {name_a}, {pct(db)} for {name_b} ({diff}; {verdict})")
+    return (f"accuracy {numbers.rate(da)} for {name_a}, {numbers.rate(db)} for {name_b} "
+            f"({diff}; {verdict})")
 
 
 def side_of(r: StudyResults, config: str) -> dict[str, Any]:
@@ -77,7 +78,7 @@ def side_of(r: StudyResults, config: str) -> dict[str, Any]:
 def side_cell(side: dict[str, Any]) -> list[str]:
     """Saves left / right, seeds one-sided, pooled weak side (cells of a table)."""
     p = side["pooled"]
-    return [f"{pct(p.get('save_rate_left', math.nan))} / "
-            f"{pct(p.get('save_rate_right', math.nan))}",
+    return [f"{numbers.rate(p.get('save_rate_left', math.nan))} / "
+            f"{numbers.rate(p.get('save_rate_right', math.nan))}",
             f"{side['significant_seeds']} of {side['seeds']}",
-            f"{p.get('weak_side')} (p={p.get('p_value', math.nan):.3g})"]
+            f"{p.get('weak_side')} (p={numbers.p_value(p.get('p_value', math.nan))})"]

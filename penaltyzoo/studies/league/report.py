@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.analysis.figures import pyplot, save_figure
 from penaltyzoo.analysis.report_kit import (
     Block,
@@ -19,7 +20,6 @@ from penaltyzoo.analysis.report_kit import (
     heading,
     image,
     paragraph,
-    pct,
     render_markdown,
     table,
 )
@@ -34,11 +34,19 @@ GUARANTEE_SLACK = 0.01     # guarantees at least V_grid minus 1 point against ev
 NASH_CONV_MAX = 0.03       # NashConv at most 3 points
 
 
-def _mean_cell(stats: pd.Series, unit: str, scale: float = 100.0) -> str:
-    if stats["seeds"] > 1:
-        return (f"{scale * stats['mean']:.1f}{unit} [{scale * stats['low']:.1f}, "
-                f"{scale * stats['high']:.1f}]")
-    return f"{scale * stats['mean']:.1f}{unit} (1 seed)"
+def _mean_cell(stats: pd.Series, kind: str) -> str:
+    """A figure's mean over seeds [its interval] as a rate (``kind`` "rate"), an unsigned
+    difference of rates ("points") or minutes ("minutes": ``stats`` in seconds)."""
+    mean, low, high = stats["mean"], stats["low"], stats["high"]
+    if kind == "minutes":
+        mean, low, high = mean / 60, low / 60, high / 60
+        shown = numbers.decimal(mean)
+        spread = f"[{numbers.decimal(low)}, {numbers.decimal(high)}]"
+    elif kind == "points":
+        shown, spread = numbers.points(mean, signed=False), numbers.interval(low, high)
+    else:
+        shown, spread = numbers.rate(mean), numbers.interval(low, high)
+    return f"{shown} {spread}" if stats["seeds"] > 1 else f"{shown} (1 seed)"
 
 
 def shortfalls(league: Mapping[str, Any], gv: GameValue) -> list[str]:
@@ -46,9 +54,11 @@ def shortfalls(league: Mapping[str, Any], gv: GameValue) -> list[str]:
     floor = gv.value - GUARANTEE_SLACK
     short = []
     if league["kicker_best_response"] < floor:
-        short.append(f"guarantees {pct(league['kicker_best_response'])} < {pct(floor)}")
+        short.append(f"guarantees {numbers.rate(league['kicker_best_response'])} < "
+                     f"{numbers.rate(floor)}")
     if league["nash_conv"] > NASH_CONV_MAX:
-        short.append(f"NashConv {100 * league['nash_conv']:.1f} > {100 * NASH_CONV_MAX:.0f} pp")
+        short.append(f"NashConv {numbers.points(league['nash_conv'], signed=False)} > "
+                     f"{numbers.points(NASH_CONV_MAX, 0, signed=False)}")
     return short
 
 
@@ -63,9 +73,10 @@ def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
     for (config, meta), _ in nash.iterrows():
         mine = rows[(rows["config"] == config) & (rows["meta"] == meta)]
         row = {"meta-strategy": meta, "seeds": int(nash.loc[(config, meta), "seeds"]),
-               "NashConv (pp)": _mean_cell(nash.loc[(config, meta)], ""),
-               "Nash keeper's guaranteed save rate": _mean_cell(guar.loc[(config, meta)], "%"),
-               "wall time (min)": _mean_cell(wall.loc[(config, meta)], "", 1 / 60)}
+               "NashConv": _mean_cell(nash.loc[(config, meta)], "points"),
+               "Nash keeper's guaranteed save rate": _mean_cell(guar.loc[(config, meta)],
+                                                                "rate"),
+               "wall time (min)": _mean_cell(wall.loc[(config, meta)], "minutes")}
         if gv is not None:
             met = sum(not shortfalls(r, gv) for r in mine.to_dict("records"))
             row["targets met"] = f"{met} of {len(mine)} seeds"
@@ -75,13 +86,16 @@ def meta_table(rows: pd.DataFrame, gv: GameValue | None) -> pd.DataFrame:
 
 def _per_seed(rows: pd.DataFrame) -> pd.DataFrame:
     def iv(r: Mapping[str, Any], key: str) -> str:
-        return f"{pct(r[key])} [{pct(r[key + '_low'], 1, '')}, {pct(r[key + '_high'], 1, '')}]"
+        return numbers.rate_interval(r[key], r[key + "_low"], r[key + "_high"])
+
+    def gain(r: Mapping[str, Any], key: str) -> str:
+        return numbers.points_interval(r[key], r[key + "_low"], r[key + "_high"], signed=False)
 
     return pd.DataFrame([{"meta": r["meta"], "seed": r["seed"], "trials": r["trials"],
-                          "league value": pct(r["league_value"]),
+                          "league value": numbers.rate(r["league_value"]),
                           "guaranteed (worst pure shot)": iv(r, "kicker_best_response"),
                           "best keeper response": iv(r, "keeper_best_response"),
-                          "NashConv": iv(r, "nash_conv")} for r in rows.to_dict("records")])
+                          "NashConv": gain(r, "nash_conv")} for r in rows.to_dict("records")])
 
 
 def plot_curves(curves: pd.DataFrame, path: Path, title: str) -> Path:
@@ -90,8 +104,8 @@ def plot_curves(curves: pd.DataFrame, path: Path, title: str) -> Path:
     for meta, group in curves.groupby("meta", sort=False):
         mean = group.groupby("trials")["nash_conv"].mean()
         ax.plot(mean.index, 100 * mean.to_numpy(), marker="o", label=meta)
-    ax.set_xlabel("training trials")
-    ax.set_ylabel("estimated NashConv (pp)")
+    ax.set_xlabel("training trials (each league's, per meta-strategy)")
+    ax.set_ylabel("estimated NashConv (pts), mean over seeds")
     ax.set_title(title)
     ax.axhline(100 * NASH_CONV_MAX, color="grey", linestyle=":", label="target")
     ax.legend()
@@ -115,9 +129,10 @@ def targets_verdict(rows: pd.DataFrame, gv: GameValue | None) -> str:
             misses.append(f"{meta} ({'; '.join(why)})")
         else:
             reached.append(meta)
-    text = (f"Targets (the Nash keeper guarantees at least V_grid - 1 point = {pct(floor)} "
+    text = (f"Targets (the Nash keeper guarantees at least V_grid - 1 point = "
+            f"{numbers.rate(floor)} "
             f"against every {_pure(gv)}, and NashConv at most "
-            f"{100 * NASH_CONV_MAX:.0f} points, in every seed): reached by "
+            f"{numbers.points(NASH_CONV_MAX, 0, signed=False)}, in every seed): reached by "
             f"{', '.join(reached) if reached else 'none'}")
     return text + (f"; missed by {', '.join(misses)}." if misses else ".")
 
@@ -135,11 +150,11 @@ def response_table(responses: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for learner, r in responses.groupby("learner", sort=False):
         rows.append({"keeper learner": learner, "snapshots": len(r),
-                     "its save rate (mean)": pct(r["rate"].mean()),
-                     "grid's best plan (mean)": pct(r["grid_rate"].mean()),
-                     "gap (pp), mean": f"{100 * r['gap'].mean():+.1f}",
-                     "gap (pp), last snapshot of each seed": ", ".join(
-                         f"{100 * g:+.1f}" for g in r.groupby("seed")["gap"].last())})
+                     "its save rate (mean)": numbers.rate(r["rate"].mean()),
+                     "grid's best plan (mean)": numbers.rate(r["grid_rate"].mean()),
+                     "gap, mean": numbers.points(r["gap"].mean()),
+                     "gap, last snapshot of each seed": ", ".join(
+                         numbers.points(g) for g in r.groupby("seed")["gap"].last())})
     return pd.DataFrame(rows)
 
 
@@ -149,15 +164,15 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
     blocks: list[Block] = [heading(2, f"`{config}`")]
     if gv is not None:
         lo, hi = gv.value_interval
-        mix = ", ".join(f"{k} {pct(w)}" for k, w in gv.keeper_mix.items() if w > 1e-3)
-        kmix = ", ".join(f"{k} {pct(w)}" for k, w in gv.kicker_mix.items() if w > 1e-3)
+        mix = ", ".join(f"{k} {numbers.rate(w)}" for k, w in gv.keeper_mix.items() if w > 1e-3)
+        kmix = ", ".join(f"{k} {numbers.rate(w)}" for k, w in gv.kicker_mix.items() if w > 1e-3)
         blocks.append(bullets([
-            f"`V_grid` ({gv.name}) = {pct(gv.value)} [{pct(lo, 1, '')}, {pct(hi, 1, '')}]: "
+            f"`V_grid` ({gv.name}) = {numbers.rate_interval(gv.value, lo, hi)}: "
             f"what scripted run-up plans guarantee ({shipped_doc(gv)})",
             f"keeper's Nash mixture: {mix}", f"kicker's Nash mixture: {kmix}"]))
     t = meta_table(rows, gv)
     blocks += [paragraph("Mean over seeds [95% t-interval over seeds, cut to the values the "
-                         "figure can take: 0-100% for a save rate, 0-200 points for NashConv]. "
+                         "figure can take: 0-100% for a save rate, 0-200 pts for NashConv]. "
                          "NashConv = the kicker's gain by "
                          f"its best {_pure(gv)} against the Nash keeper plus the keeper's gain by "
                          "its best response found (the scripted grid or a fresh DQN) against "

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.core.provenance import run_commits
 from penaltyzoo.league.equilibrium.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.equilibrium.saved import SavedLeague
@@ -147,8 +148,9 @@ def run_league_study(configs: Sequence[str | Path], seeds: Sequence[int], runs: 
                                    backend=backend, progress=progress)
                 row = _row(cfg, meta, seed, run_dir, nash_conv_table(m), summary)
                 rows.append(row)
-                echo(f"{cfg.name} seed {seed}: NashConv {100 * row['nash_conv']:.1f} pp, "
-                     f"guaranteed {100 * row['kicker_best_response']:.1f}%")
+                echo(f"{cfg.name} seed {seed}: NashConv "
+                     f"{numbers.points(row['nash_conv'], signed=False)}, guaranteed "
+                     f"{numbers.rate(row['kicker_best_response'])}")
                 gv = reference(cfg)
                 if gv is not None:
                     league, records = SavedLeague(run_dir), read_records(run_dir)

@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 from scipy.stats import ttest_ind
 
-from penaltyzoo.analysis.report_kit import MISSING, pct
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.numbers import MISSING
 from penaltyzoo.studies.thesis.plan import SCHEDULE_ABLATION, THESIS_OBS_ABLATION
 from penaltyzoo.studies.thesis.results import Results, accuracy_text, passed_text
 
@@ -56,12 +57,13 @@ def _learning_rate(r: Results) -> str:
     return (
         "- **The thesis's learning rate kills much of the network.** With Adam at lr 0.1 (the "
         "thesis's alpha, the published code's setting) the faithful shaped keeper ends with "
-        + ", ".join(pct(d, 0) for d in _dead_units(runs["thesis-shaped"]))
+        + ", ".join(numbers.rate(d, 0) for d in _dead_units(runs["thesis-shaped"]))
         + " of the units of its two hidden layers dead (zero on every one of 2000 replayed "
-        "observations), against " + ", ".join(pct(d, 0) for d in _dead_units(
+        "observations), against " + ", ".join(numbers.rate(d, 0) for d in _dead_units(
             runs["beyond-shaped"]))
         + f" for the beyond keeper; its greedy policy takes its most common action in "
-        f"{pct(top, 0)} of those states (beyond keeper: {pct(top_beyond, 0)}). A network that "
+        f"{numbers.rate(top, 0)} of those states (beyond keeper: {numbers.rate(top_beyond, 0)}). "
+        f"A network that "
         "answers most states with the same dash saves the shots on that side and few others: "
         f"its accuracy is {accuracy_text(faithful)}, and {passed_text(faithful)} runs reach the "
         "criterion.")
@@ -75,8 +77,9 @@ def _initialisation(r: Results) -> list[str]:
                    "not a significant difference: initialisation does not explain the gap")
         lines.append(
             f"- **Initialisation** ({label}): {accuracy_text(r.aggs[name])} against "
-            f"{accuracy_text(r.aggs[base])} with torch's default ({pct(d, 1, ' points', '+')}, "
-            f"Welch p = {p:.2g}); {passed_text(r.aggs[name])} runs reach the criterion: "
+            f"{accuracy_text(r.aggs[base])} with torch's default ({numbers.points(d)}, "
+            f"Welch p = {numbers.p_value(p)}); {passed_text(r.aggs[name])} runs reach the "
+            f"criterion: "
             f"{verdict}.")
     return lines
 
@@ -88,9 +91,10 @@ def _defects(r: Results) -> str:
                  < r.oracle["noise_on"]["save_rate"] - 0.2)
     return (
         "- **The published code's defects** (the action's index in the TD target, no target "
-        f"network, no terminal mask, any non-goal counted), with intermediate rewards: "
+        f"network, no terminal mask, any shot that was not a goal counted as a save), with "
+        f"intermediate rewards: "
         f"{accuracy_text(pub)}, against {accuracy_text(faithful)} for the algorithm the text "
-        f"describes ({pct(d, 1, ' points', '+')}, Welch p = {p:.2g}); "
+        f"describes ({numbers.points(d)}, Welch p = {numbers.p_value(p)}); "
         f"{passed_text(pub)} runs reach the criterion. "
         + ("The defects change the result significantly." if p < 0.05 else
            "At these seeds the defects make no significant difference"
@@ -104,13 +108,14 @@ def _binned_state(r: Results) -> str:
     return (
         f"- **The binned state is not Markov.** The 5 x 5 one-hot of angle and distance "
         f"carries no velocity: a hand-written rule on it (dash toward the ball's angle bin) "
-        f"saves {pct(r.ceiling['save_rate'])} of {r.ceiling['trials']} shots, and the beyond "
+        f"saves {numbers.rate(r.ceiling['save_rate'])} of {numbers.count(r.ceiling['trials'])} "
+        f"shots, and the beyond "
         "keeper given the thesis's observation instead of the kinematic one reaches "
         + (accuracy_text(thesis_obs) if thesis_obs else MISSING)
         + f", against {accuracy_text(beyond)} with the kinematic observation and the "
-        f"oracle's {pct(r.oracle['noise_on']['save_rate'])}"
+        f"oracle's {numbers.rate(r.oracle['noise_on']['save_rate'])}"
         + (f": the observation alone costs the same learner "
-           f"{pct(beyond['accuracy_mean'] - thesis_obs['accuracy_mean'], 1, '')} points."
+           f"{numbers.points(beyond['accuracy_mean'] - thesis_obs['accuracy_mean'], signed=False)}."
            if thesis_obs else "."))
 
 
@@ -124,7 +129,7 @@ def _schedule(r: Results) -> list[str]:
         f"{passed_text(sched)} runs pass, accuracy {accuracy_text(sched)}, against "
         f"{passed_text(beyond)} and {accuracy_text(beyond)} with the beyond "
         "keeper's own schedule: the thesis's schedule alone costs "
-        f"{pct(beyond['accuracy_mean'] - sched['accuracy_mean'], 1, '')} points."]
+        f"{numbers.points(beyond['accuracy_mean'] - sched['accuracy_mean'], signed=False)}."]
 
 
 _SIMULATOR = (

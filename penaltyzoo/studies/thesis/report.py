@@ -14,7 +14,8 @@ from typing import Any
 
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import MISSING, number, pct
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.numbers import MISSING
 from penaltyzoo.analysis.stats import mean_ci, median_iqr
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
 from penaltyzoo.studies.sb3_peer import SB3_STEPS_PER_TRIAL
@@ -63,7 +64,7 @@ def _comparison(a: dict[str, Any]) -> list[str]:
     rows = [
         _beside(a, "intermediate reward: trials to criterion", str(THESIS["shaped"]["trials"]),
                 "shaped", trials_text),
-        _beside(a, "intermediate reward: accuracy", pct(THESIS["shaped"]["accuracy"]),
+        _beside(a, "intermediate reward: accuracy", numbers.rate(THESIS["shaped"]["accuracy"]),
                 "shaped", accuracy_text),
     ]
     for i, t in enumerate(THESIS["curriculum"]["phases"]):
@@ -72,7 +73,7 @@ def _comparison(a: dict[str, Any]) -> list[str]:
     rows += [
         _beside(a, "curriculum: all phases", str(sum(THESIS["curriculum"]["phases"])),
                 "sparse-curriculum", trials_text),
-        _beside(a, "curriculum: accuracy", pct(THESIS["curriculum"]["accuracy"]),
+        _beside(a, "curriculum: accuracy", numbers.rate(THESIS["curriculum"]["accuracy"]),
                 "sparse-curriculum", accuracy_text),
         _beside(a, "no intermediate reward, no curriculum", THESIS["direct"], "sparse-direct",
                 trials_text),
@@ -87,9 +88,10 @@ def _comparison(a: dict[str, Any]) -> list[str]:
 def _physical_limit(oracle: dict[str, Any]) -> list[str]:
     on, off = oracle["noise_on"], oracle["noise_off"]
     return [f"**Physical limit.** The oracle keeper (`agents/keepers.py`: it predicts where the "
-            f"ball meets its line and dashes there) saves {pct(on['save_rate'])} "
-            f"[{pct(on['ci95'][0])}, {pct(on['ci95'][1])}] of {on['trials']} shots of the "
-            f"thesis's kicker with noise on and {pct(off['save_rate'])} with noise off.", ""]
+            f"ball meets its line and dashes there) saves "
+            f"{numbers.rate_interval(on['save_rate'], *on['ci95'])} of "
+            f"{numbers.count(on['trials'])} shots of the thesis's kicker with noise on and "
+            f"{numbers.rate(off['save_rate'])} with noise off.", ""]
 
 
 def _side_ablation(r: Results) -> list[str]:
@@ -99,10 +101,11 @@ def _side_ablation(r: Results) -> list[str]:
         side = pooled_side_test(r.runs, name, r.seeds)
         pooled = side["pooled"]
         rows.append([what, trials_text(r.aggs[name]), accuracy_text(r.aggs[name]),
-                     f"{pct(pooled.get('save_rate_left', math.nan))} / "
-                     f"{pct(pooled.get('save_rate_right', math.nan))}",
+                     f"{numbers.rate(pooled.get('save_rate_left', math.nan))} / "
+                     f"{numbers.rate(pooled.get('save_rate_right', math.nan))}",
                      f"{side['significant_seeds']} of {side['seeds']}",
-                     f"{pooled.get('weak_side')} (p={pooled.get('p_value', math.nan):.3g})"])
+                     f"{pooled.get('weak_side')} "
+                     f"(p={numbers.p_value(pooled.get('p_value', math.nan))})"])
     return ["### The weak side: a symmetric network against mirror augmentation", "",
             f"`{base}` with its mirror-equivariant Q-network (`symmetric = true`: Q(s, a) is "
             "the mean of the MLP's Q(s, a) and Q(mirror s, mirror a), so a reflected state "
@@ -116,7 +119,7 @@ def _side_ablation(r: Results) -> list[str]:
 
 def _every_config(a: dict[str, Any]) -> list[str]:
     rows = [[n, str(g["runs"]), str(g["failures"]), trials_text(g), accuracy_text(g),
-             number(g["wall_seconds_median"], ".1f")] for n, g in a.items()]
+             numbers.decimal(g["wall_seconds_median"])] for n, g in a.items()]
     return ["## Every config", "", md_table(
         ["config", "runs", "failed", "trials to criterion, mean (median, IQR)",
          "accuracy, mean [95% CI]", "median wall s"], rows), ""]
@@ -131,7 +134,7 @@ def _ablations(a: dict[str, Any], ablation_rows: list[tuple[str, str, str]]) -> 
             if b == base:
                 d = a[name]["accuracy_mean"] - full["accuracy_mean"]
                 rows.append([base, label, trials_text(a[name]), accuracy_text(a[name]),
-                             pct(d, 1, " points", "+")])
+                             numbers.points(d)])
     return ["## What each ingredient contributes", "",
             "Each row takes one ingredient away from a beyond config (the rest unchanged), "
             "under the same seeds.", "",
@@ -145,12 +148,12 @@ def _peers(peers: list[dict[str, Any]], ours: dict[str, Any]) -> list[str]:
         passed = g["trials_to_criterion"].dropna()
         med = median_iqr(passed.tolist())[0] if len(passed) else math.nan
         m, lo, hi = mean_ci(g["accuracy"].tolist())
-        rows.append([variant, f"{len(passed)}/{len(g)}", number(med, ".0f"),
-                     f"{pct(m)} [{pct(lo)}, {pct(hi)}]",
-                     number(float(g["wall_seconds"].median()), ".1f")])
+        rows.append([variant, f"{len(passed)}/{len(g)}", numbers.count(med),
+                     numbers.rate_interval(m, lo, hi),
+                     numbers.decimal(float(g["wall_seconds"].median()))])
     rows.append(["penaltyzoo beyond-shaped", f"{ours['runs'] - ours['failures']}/{ours['runs']}",
-                 number(ours["total_trials_median"], ".0f"), accuracy_text(ours),
-                 number(ours["wall_seconds_median"], ".1f")])
+                 numbers.count(ours["total_trials_median"]), accuracy_text(ours),
+                 numbers.decimal(ours["wall_seconds_median"])])
     return ["## A peer: Stable-Baselines3's DQN on `penaltyzoo/Keeper-v0`", "",
             "Same env, kicker, criterion and trial budget as beyond-shaped (SB3 stops at 25 "
             "saves in a row or at the budget, then 1000 greedy trials), measured in the same "

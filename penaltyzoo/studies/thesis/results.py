@@ -15,7 +15,8 @@ from typing import Any
 
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import markdown_table, number, pct
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.report_kit import markdown_table
 from penaltyzoo.analysis.tables import side_bias
 from penaltyzoo.play.records import read_records
 from penaltyzoo.studies.thesis.plan import Plan
@@ -63,15 +64,15 @@ def trials_text(agg: dict[str, Any], i: int | None = None) -> str:
                                      ph["trials_mean"], ph["passed"])
     if not passed:
         return f"failed ({agg['runs']}/{agg['runs']})" if i is None else "never passed"
-    return (f"{number(mean, '.0f')} (median {number(med, '.0f')}, IQR {number(q1, '.0f')}-"
-            f"{number(q3, '.0f')}; {passed}/{agg['runs']})")
+    return (f"{numbers.count(mean)} (median {numbers.count(med)}, IQR "
+            f"{numbers.count(q1)}-{numbers.count(q3)}; {passed}/{agg['runs']})")
 
 
 def accuracy_text(agg: dict[str, Any]) -> str:
     """The mean accuracy over seeds with its 95% t interval, clipped to [0, 1]."""
     lo, hi = agg["accuracy_ci95"]
     lo, hi = max(lo, 0.0), min(hi, 1.0)          # a t interval knows nothing of [0, 1]
-    return f"{pct(agg['accuracy_mean'])} [{pct(lo)}, {pct(hi)}]"
+    return numbers.rate_interval(agg["accuracy_mean"], lo, hi)
 
 
 def passed_text(agg: dict[str, Any]) -> str:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from penaltyzoo.analysis.report_kit import pct
+from penaltyzoo.analysis import numbers
 from penaltyzoo.studies.thesis.findings import compare_accuracy
 from penaltyzoo.studies.thesis.plan import RULE_BASES, RULE_VARIANTS, THESIS
 from penaltyzoo.studies.thesis.results import Results, accuracy_text, md_table, passed_text
@@ -21,7 +21,7 @@ HFO_RULES = "HFO's rules (the preset)"
 
 def _oracle_cell(limit: dict[str, Any]) -> str:
     on = limit["noise_on"]
-    return f"{pct(on['save_rate'])} [{pct(on['ci95'][0])}, {pct(on['ci95'][1])}]"
+    return numbers.rate_interval(on["save_rate"], *on["ci95"])
 
 
 def _table(r: Results) -> str:
@@ -43,9 +43,9 @@ def _shift(r: Results, base: str, label: str) -> str:
     diff, p = compare_accuracy(r.by_config, base, name)
     verdict = ("a significant difference" if p < 0.05 else "no significant difference") if (
         p == p) else "too few runs for a test"
-    return (f"`{base}`: {pct(r.aggs[base]['accuracy_mean'])} under HFO's rules against "
-            f"{pct(r.aggs[name]['accuracy_mean'])} under the earlier rules "
-            f"({pct(diff, 1, ' points', '+')}, Welch p = {p:.2g}): {verdict}")
+    return (f"`{base}`: {numbers.rate(r.aggs[base]['accuracy_mean'])} under HFO's rules "
+            f"against {numbers.rate(r.aggs[name]['accuracy_mean'])} under the earlier rules "
+            f"({numbers.points(diff)}, Welch p = {numbers.p_value(p)}): {verdict}")
 
 
 def _conclusion(r: Results) -> list[str]:
@@ -56,13 +56,14 @@ def _conclusion(r: Results) -> list[str]:
     now, then = r.aggs["thesis-shaped"]["accuracy_mean"], r.aggs[name]["accuracy_mean"]
     gap = THESIS["shaped"]["accuracy"] - now
     return [
-        f"The physical limit is {pct(oracle_then)} under the earlier rules and {pct(oracle_now)} "
-        "under HFO's. Each config's accuracy under HFO's rules against the earlier rules, same "
+        f"The physical limit is {numbers.rate(oracle_then)} under the earlier rules and "
+        f"{numbers.rate(oracle_now)} under HFO's. Each config's accuracy under HFO's rules "
+        f"against the earlier rules, same "
         "seeds:", "",
         *[f"- {_shift(r, base, earlier)}." for base in RULE_BASES], "",
-        f"The faithful shaped keeper is {pct(gap, 1, ' points')} below the thesis's "
-        f"{pct(THESIS['shaped']['accuracy'])} under HFO's rules; going back to the earlier "
-        f"rules moves it by {pct(then - now, 1, ' points', '+')}.", ""]
+        f"The faithful shaped keeper is {numbers.points(gap, signed=False)} below the "
+        f"thesis's {numbers.rate(THESIS['shaped']['accuracy'])} under HFO's rules; going back "
+        f"to the earlier rules moves it by {numbers.points(then - now)}.", ""]
 
 
 def rules_section(r: Results) -> list[str]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from penaltyzoo.analysis.report_kit import number, pct
+from penaltyzoo.analysis import numbers
 from penaltyzoo.studies.seed_sets import seeds_text
 from penaltyzoo.studies.thesis.results import (
     Results,
@@ -32,22 +32,22 @@ def target_rows(a: dict[str, Any], oracle_rate: float, side: dict[str, Any]
     pooled = side["pooled"]
     return [
         ("intermediate reward: 25 in a row within 200 trials (median)",
-         number(shaped["total_trials_median"], ".0f"), shaped["total_trials_median"] <= 200),
+         numbers.count(shaped["total_trials_median"]), shaped["total_trials_median"] <= 200),
         ("intermediate reward: accuracy within 1 point of the oracle "
-         f"({pct(oracle_rate)}), median", pct(shaped["accuracy_median"]),
+         f"({numbers.rate(oracle_rate)}), median", numbers.rate(shaped["accuracy_median"]),
          shaped["accuracy_median"] >= oracle_rate - 0.01),
         ("no intermediate reward, curriculum: within 1500 trials in all (median)",
-         number(curr["total_trials_median"], ".0f"), curr["total_trials_median"] <= 1500),
+         numbers.count(curr["total_trials_median"]), curr["total_trials_median"] <= 1500),
         ("no intermediate reward, curriculum: within 2 points of the oracle, median",
-         pct(curr["accuracy_median"]), curr["accuracy_median"] >= oracle_rate - 0.02),
+         numbers.rate(curr["accuracy_median"]), curr["accuracy_median"] >= oracle_rate - 0.02),
         ("no intermediate reward, curriculum: no significant left-right difference",
          f"{side['significant_seeds']} of {side['seeds']} seeds one-sided; pooled "
-         f"{pooled.get('verdict')} (Fisher p={pooled.get('p_value', math.nan):.3g})",
+         f"{pooled.get('verdict')} (Fisher p={numbers.p_value(pooled.get('p_value', math.nan))})",
          pooled.get("weak_side") not in ("left", "right")),
         ("no intermediate reward, no curriculum: learns (passes, median trials)",
          f"{direct['runs'] - direct['failures']}/{direct['runs']} passed, median "
-         f"{number(direct['total_trials_median'], '.0f')}, accuracy "
-         f"{pct(direct['accuracy_median'])}", direct["failures"] == 0),
+         f"{numbers.count(direct['total_trials_median'])}, accuracy "
+         f"{numbers.rate(direct['accuracy_median'])}", direct["failures"] == 0),
     ]
 
 
