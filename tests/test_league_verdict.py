@@ -121,7 +121,8 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
     assert t["wall time (min)"][0].startswith("1.50 [")
     verdict = targets_verdict(rows, tiny_game())
     assert "reached by psro;" in verdict and "= 44.0%" in verdict
-    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 pts > 3 pts)." in verdict
+    assert ("missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 pts > 3 pts)."
+            in verdict)
     assert "cannot be checked" in targets_verdict(rows, None)
 
 

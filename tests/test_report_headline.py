@@ -46,7 +46,8 @@ def test_the_rates_carry_the_glossarys_names(tmp_path):
     runs = [RunData("a", _run(), summary), RunData("b", _run(), summary)]
     text = write_report(runs, tmp_path, "r")["markdown"].read_text(encoding="utf-8")
     assert "overall_save_rate" not in text and "overall save rate" not in text
-    assert "non_goal_rate" in text and "evaluation.save_rate (catch rate)" in text
+    assert "non_goal_rate" not in text and "non-goal rate" not in text
+    assert "save_rate_all_trials" in text and "evaluation.save_rate (catch rate)" in text
 
 
 def test_the_goals_figure_counts_the_headline_trials_and_says_so(tmp_path, monkeypatch):

@@ -104,7 +104,7 @@ def test_the_outcome_tables_shares_have_one_format():
     table = pd.DataFrame({"outcome": ["goal", "save", "post"], "count": [1, 2, 0],
                           "shots": [3, 3, 3], "share": [1 / 3, 2 / 3, 0.0]})
     shares = [line.split()[-1] for line in outcome_text(table).splitlines()[1:]]
-    assert shares == ["0.333", "0.667", "0.000"]
+    assert shares == ["33.3%", "66.7%", "0.0%"]          # rates in %, one decimal
 
 
 def test_a_misspelt_key_is_the_only_error(tmp_path):

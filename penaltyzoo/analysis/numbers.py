@@ -30,12 +30,20 @@ POINTS = " pts"      # the unit of a difference of two rates
 
 # The names of the quantities, once: reports and figures use these words for them.
 VOCABULARY = {
-    "save rate": "the keeper's share of trials (or of shots on target, where said) that were "
-                 "not goals",
+    "save rate": "the keeper's share of trials that were not goals, misses included (the "
+                 "RoboCup count, the league's payoff)",
     "goal rate": "the kicker's share of trials that were goals: 100% minus the save rate",
+    "save rate on target": "the share of shots on target (not wide, not off the post) that "
+                           "were not goals: the keeper's own merit, what the side tests use",
+    "catch rate": "the share of trials in which the keeper caught the ball",
     "NashConv": "the sum of both sides' best-response gains against the Nash mixtures, in "
                 "points of save rate",
+    "exploitability": "what a best response takes off (or adds to) the Nash value, in points "
+                      "of save rate",
 }
+# Names the reports used before this glossary, for one quantity or its unit: no report may
+# print them (tests/test_numbers.py reads every report writer's output for them).
+RETIRED_TERMS = ("non-goal rate", "non_goal_rate", "overall save rate", " pp", "(pp)")
 
 
 def missing(value: Any) -> bool:

@@ -48,10 +48,11 @@ from penaltyzoo.analysis.verdicts import verdict_text
 DEFAULT_GOAL_WIDTH = 14.02  # m, RoboCup 2D goal width, used when a run's summary lacks one
 EVAL_PHASE = "eval"         # the records' phase of a training run's greedy evaluation
 
-# The glossary (docs/conventions.md) names each rate once: the tables' overall_save_rate is
-# shown as the non-goal rate, and a summary's evaluation.save_rate (a key older than the
-# glossary) as what it is, the catch rate.
-SHOWN_AS = {f"overall_save_rate{x}": f"non_goal_rate{x}" for x in ("", "_low", "_high")}
+# The glossary (docs/conventions.md, analysis.numbers.VOCABULARY) names each rate once: the
+# tables' save_rate is the save rate on target, their overall_save_rate the save rate over all
+# trials (the league's payoff), shown as save_rate_all_trials, and a summary's
+# evaluation.save_rate (a key older than the glossary) as what it is, the catch rate.
+SHOWN_AS = {f"overall_save_rate{x}": f"save_rate_all_trials{x}" for x in ("", "_low", "_high")}
 SUMMARY_KEYS_SHOWN_AS = {"evaluation.save_rate": "evaluation.save_rate (catch rate)",
                          "evaluation.save_rate_ci95": "evaluation.save_rate_ci95 (catch rate)"}
 
@@ -273,9 +274,11 @@ def _opening(runs: Sequence[RunData], title: str, header_lines: list[str] | None
     return [heading(1, title), bullets((
         *header, "Runs: " + ", ".join(f"`{r.name}`" for r in runs))), paragraph(
         "Sides are named from the keeper's point of view (+y = the keeper's left). The save "
-        "rate is the share of shots on target (not wide, not off the post) that were not "
-        "goals, so a kicker's misses do not flatter the keeper; the non-goal rate counts every "
-        "trial that was not a goal, misses included; the catch rate (a summary's "
+        "rate on target (the tables' `save_rate`) is the share of shots on target (not wide, "
+        "not off the post) that were not goals, so a kicker's misses do not flatter the "
+        "keeper; the save rate over all trials (`save_rate_all_trials`, the league's payoff) "
+        "counts every trial that was not a goal, misses included, and the goal rate is 100% "
+        "minus it; the catch rate (a summary's "
         "`evaluation.save_rate`) the trials in which the keeper caught the ball. Side bias = "
         f"save rate left - right, tested with {TEST_NAMES[test]} at alpha = {alpha:g}; a weak "
         "side is named only when the (Holm-adjusted) p-value is below alpha. A run's side "

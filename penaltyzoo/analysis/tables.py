@@ -10,8 +10,9 @@ Two save rates are reported, because a kicker's misses must not flatter a keeper
 * the **save rate on target** (``save_rate``): among shots on target (``ON_TARGET``: everything
   but ``wide`` and ``post``), the share that were not goals.  This is the keeper's own merit and
   the rate every test here uses;
-* the **overall save rate** (``overall_save_rate``): all non-goals over all shots, the RoboCup
-  count in which a miss counts for the keeper.
+* the **save rate** over all trials (``overall_save_rate``, shown in the reports as
+  ``save_rate_all_trials``): every trial that was not a goal, the RoboCup count in which a miss
+  counts for the keeper (the glossary: :data:`penaltyzoo.analysis.numbers.VOCABULARY`).
 
 Grouping (``by``) accepts any record column or list of columns; groups come out in order of
 first appearance, so phases stay in training order.  An empty frame gives an empty table with

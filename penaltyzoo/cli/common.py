@@ -11,6 +11,7 @@ from typing import Any
 
 import pandas as pd
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.analysis.stats import wilson_interval
 from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.train.config import Config
@@ -64,15 +65,16 @@ def command_line() -> str:
     return " ".join(["penaltyzoo", *(shlex.quote(a) for a in sys.argv[1:])])
 
 
-# The glossary (docs/conventions.md) names each once; "save rate" is only ever the first.
-RATES = (("save rate", "non-goals among shots on target"),
+# The glossary (docs/conventions.md, analysis.numbers.VOCABULARY) names each once.
+RATES = (("save rate on target", "shots on target that were not goals"),
          ("catch rate", "trials the keeper caught the ball"),
-         ("non-goal rate", "trials that were not goals, misses included"))
+         ("save rate", "trials that were not goals, misses included"))
 
 
 def rate_lines(outcomes: dict[str, int]) -> list[str]:
-    """The save, catch and non-goal rates of ``outcomes`` (counts by outcome), each with its
-    95% Wilson interval and what it counts."""
+    """The save rate on target, the catch rate and the save rate over all trials of
+    ``outcomes`` (counts by outcome), each in % with its 95% Wilson interval and what it
+    counts."""
     trials = sum(outcomes.values())
     goals = outcomes.get("goal", 0)
     on_target = trials - sum(outcomes.get(o, 0) for o in MISSES)
@@ -81,17 +83,17 @@ def rate_lines(outcomes: dict[str, int]) -> list[str]:
     lines = []
     for (name, what), (k, n) in zip(RATES, counts, strict=True):
         if n == 0:
-            lines.append(f"{name:<14s}  n/a    ({what}: none)")
+            lines.append(f"{name:<20s}  {numbers.MISSING}  ({what}: none)")
             continue
         lo, hi = wilson_interval(k, n)
-        lines.append(f"{name:<14s}{k / n:.3f}  95% Wilson [{lo:.3f}, {hi:.3f}]  ({what}: "
-                     f"{k}/{n})")
+        lines.append(f"{name:<20s}{numbers.rate(k / n):>7s}  95% Wilson "
+                     f"{numbers.interval(lo, hi)}  ({what}: {k}/{n})")
     return lines
 
 
 def outcome_text(table: pd.DataFrame) -> str:
-    """An outcome table (analysis.tables.outcome_table) as text, its shares to 3 decimals."""
-    return table.to_string(index=False, formatters={"share": "{:.3f}".format})
+    """An outcome table (analysis.tables.outcome_table) as text, its shares in %."""
+    return table.to_string(index=False, formatters={"share": numbers.rate})
 
 
 def before_training(run_dir: Path, cfg: Config, resume: bool, max_trials: int | None) -> None:

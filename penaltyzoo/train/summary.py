@@ -42,8 +42,9 @@ def summarise(run_dir: Path, cfg: Config, state: dict[str, Any], seed: int,
 
 
 def evaluation(ev: pd.DataFrame, cfg: Config) -> dict[str, Any]:
-    """The greedy evaluation's numbers: save and non-goal rates with 95% Wilson intervals,
-    outcomes, sides and the side-bias test."""
+    """The greedy evaluation's numbers: the catch rate and the save rate over all trials (key
+    ``non_goal_rate``, older than the glossary) with 95% Wilson intervals, outcomes, sides and
+    the side-bias test."""
     n = len(ev)
     saves = int((ev["outcome"] == "save").sum())
     non_goals = sum(keeper_won(o) for o in ev["outcome"])

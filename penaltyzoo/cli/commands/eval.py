@@ -17,10 +17,10 @@ from penaltyzoo.play.match import Match, full_record
 from penaltyzoo.play.records import RecordWriter, to_frame
 from penaltyzoo.train.progress import progress_bar, tick
 
-DESCRIPTION = """Play a keeper against a kicker, greedily (nobody learns), and print the save, catch
-and non-goal rates with their 95% intervals, the outcome table and the side-bias verdict.
-A keeper may be a training run's folder and either player a league's Nash mixture
-(league:RUN_DIR), which bring the env they were trained in."""
+DESCRIPTION = """Play a keeper against a kicker, greedily (nobody learns), and print the save rate
+on target, the catch rate and the save rate over all trials in % with their 95% intervals, the
+outcome table and the side-bias verdict. A keeper may be a training run's folder and either
+player a league's Nash mixture (league:RUN_DIR), which bring the env they were trained in."""
 
 EXAMPLES = (
     "penaltyzoo eval --keeper runs/beyond-shaped-seed1 --kicker spread --trials 1000",

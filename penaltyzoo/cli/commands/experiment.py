@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.cli.common import add_progress_argument, command_line
 from penaltyzoo.train.experiment import run_experiment
 
@@ -40,8 +41,8 @@ def run(args: argparse.Namespace) -> int:
                              tensorboard=not args.no_tensorboard)
         lo, hi = max(agg["accuracy_ci95"][0], 0.0), min(agg["accuracy_ci95"][1], 1.0)
         print(f"{agg['config']}: {agg['runs']} runs, {agg['failures']} failed; accuracy "
-              f"{agg['accuracy_mean']:.3f} [{lo:.3f}, {hi:.3f}]; median trials "
-              f"{agg['total_trials_median']}")
+              f"{numbers.rate_interval(agg['accuracy_mean'], lo, hi)}; median trials "
+              f"{numbers.count(agg['total_trials_median'])}")
         for ph in agg["phases"]:
             print(f"  {ph['name']}: passed {ph['passed']}/{ph['reached']}, median "
                   f"{ph['trials_median']} (IQR {ph['trials_q1']}-{ph['trials_q3']})")

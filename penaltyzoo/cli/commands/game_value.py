@@ -23,6 +23,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.analysis.report_kit import bullets, heading, paragraph, render_markdown
 from penaltyzoo.cli.common import add_backend_arguments, add_progress_argument, command_line
 from penaltyzoo.core.files import atomic_write_json, atomic_write_text
@@ -189,7 +190,7 @@ def run(args: argparse.Namespace) -> int:
             gv = _measure(name, entry, args, backend)
             measured[name] = gv
             lo, hi = gv.value_interval
-            print(f"{name}: V_grid {100 * gv.value:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}], "
+            print(f"{name}: V_grid {numbers.rate_interval(gv.value, lo, hi)}, "
                   f"{gv.trials} trials; mixed: {gv.mixed}")
     prov = provenance(command_line(), args.seed)
     blocks = [heading(1, "The scenarios' games, measured without learning"), paragraph(INTRO)]

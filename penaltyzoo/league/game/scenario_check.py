@@ -26,7 +26,7 @@ class ScenarioCheck:
     """Scripted keepers x scripted kickers in one scenario, and the matrix game they make."""
 
     scenario: str
-    rate: pd.DataFrame          # keeper non-goal rate, keepers x kickers
+    rate: pd.DataFrame          # keeper save rate (all trials), keepers x kickers
     n: pd.DataFrame             # trials per cell
     miss_rate: pd.Series        # per kicker: wide or off the post, over all its trials
     keeper_mix: pd.Series

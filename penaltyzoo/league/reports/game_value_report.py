@@ -125,7 +125,8 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
                       f"{numbers.points(gv.max_half_width, 2, signed=False)}); the interval is "
                       "the 2.5-97.5 "
                       f"percentiles of {gv.draws} bootstrap resamples over cells; seed "
-                      f"{gv.seed}. Save rate counts every non-goal (misses too).")]
+                      f"{gv.seed}. Save rate: every trial that is not a goal counts for the "
+                      "keeper (misses too).")]
     kg, cg = gv.keeper_pure_gap, gv.kicker_pure_gap
     facts = [f"the keeper's Nash mixture: {_mix(gv.keeper_mix)}",
              f"the kicker's Nash mixture: {_mix(gv.kicker_mix)}",

@@ -62,9 +62,10 @@ def _opening(s: Summary) -> list[Block]:
     return [heading(1, f"League `{s['config']}`"), _bullets(_headline_lines(s)),
             _bullets(header_lines(s["provenance"])), paragraph(
         f"{s['generations']} generations, {s['trials']} trials, {s['entries']} frozen entries. "
-        "Payoffs are keeper save rates counting every non-goal (a miss counts for the keeper). "
+        "Payoffs are keeper save rates: every trial that is not a goal counts for the keeper "
+        "(a miss too); the goal rate is 100% minus the save rate. "
         "Exploitability = how far the best-responding entry of the other population moves the "
-        "save rate past the league's Nash value.")]
+        "save rate past the league's Nash value, in points of save rate.")]
 
 
 def _keeper_line(what: str, t: Mapping[str, Any], bias: str | None) -> str:
@@ -243,7 +244,7 @@ def _shown_entries(s: Summary, entries: Sequence[Entry]) -> set[str]:
 
 
 def _payoff(pay: Mapping[str, Any]) -> Payoff:
-    """The saved matrix as frames (keepers x kickers): save rate, trials, non-goals."""
+    """The saved matrix as frames (keepers x kickers): save rate, trials, trials not goals."""
     n = pd.DataFrame(pay["n"], index=pay["keepers"], columns=pay["kickers"])
     saves = pd.DataFrame(pay["saves"], index=pay["keepers"], columns=pay["kickers"])
     rate = saves / n.where(n > 0)
@@ -284,8 +285,8 @@ def _payoff_section(s: Summary, entries: Sequence[Entry], out: Path) -> list[Blo
     league_kickers = [c for c in pay["kickers"] if c in shown and c not in probes]
     blocks = [heading(2, "Payoff matrix"), paragraph(
         f"The whole matrix ({len(pay['keepers'])} keepers x {len(pay['kickers'])} kickers, "
-        f"trials and non-goals of every pair) is `{csv.name}`; here the entries that matter: "
-        "the Nash supports, each learner's latest snapshot and the fixed entries.")]
+        f"trials and trials not goals of every pair) is `{csv.name}`; here the entries that "
+        "matter: the Nash supports, each learner's latest snapshot and the fixed entries.")]
     blocks += _heatmap(payoff, keepers, league_kickers, "the league's kickers",
                        out / "league_payoff.png")
     if probes:
@@ -334,8 +335,8 @@ def _scenario_blocks(c: Mapping[str, Any]) -> list[Block]:
         heading(2, f"The `{c['scenario']}` scenario, measured with scripted players"),
         paragraph(f"The oracle keeper and oracles that guess a side during the run-up (guess[+y]: "
                   f"toward +y m) against every pure shot of the scenario (angle deg, power) and "
-                  f"the thesis's spread kicker, {c['trials_per_pair']} trials a pair; keeper "
-                  "non-goal rate."),
+                  f"the thesis's spread kicker, {c['trials_per_pair']} trials a pair; the "
+                  "keeper's save rate (every trial that is not a goal counts)."),
         table(cells.reset_index(drop=True)),
         paragraph("Miss rate (wide or post) per kicker: " + ", ".join(
             f"{k} {numbers.rate(m, 0)}" for k, m in miss.items())),

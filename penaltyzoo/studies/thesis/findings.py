@@ -91,7 +91,7 @@ def _defects(r: Results) -> str:
                  < r.oracle["noise_on"]["save_rate"] - 0.2)
     return (
         "- **The published code's defects** (the action's index in the TD target, no target "
-        f"network, no terminal mask, any shot that was not a goal counted as a save), with "
+        f"network, no terminal mask, every trial that was not a goal counted as a save), with "
         f"intermediate rewards: "
         f"{accuracy_text(pub)}, against {accuracy_text(faithful)} for the algorithm the text "
         f"describes ({numbers.points(d)}, Welch p = {numbers.p_value(p)}); "
