@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 import penaltyzoo
-from penaltyzoo.cli.commands.game_value import json_path
+from penaltyzoo.cli.commands.game_value import json_path, rewrite_page
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.reports.report_equilibrium import grid_best_response, shot_distribution
@@ -135,6 +135,14 @@ def test_the_shipped_reference_values_are_found_from_the_package(tmp_path, monke
     gv = reference_value(scenario_env("contested"))
     assert gv is not None and gv.name == "contested"
     assert reference_value(scenario_env("watching")).name == "watching"
+
+
+@pytest.mark.parametrize("name", ["scenarios", "watching", "watching-both"])
+def test_the_game_pages_are_what_their_shipped_measurements_write(tmp_path, name):
+    # one copy of the measurements (the package data); the docs page is written from it
+    page = rewrite_page(GAME_VALUES / f"{name}.json", tmp_path / f"{name}.md")
+    assert (ROOT / "docs" / f"{name}.md").read_text(encoding="utf-8") == page.read_text(
+        encoding="utf-8"), f"docs/{name}.md is stale: penaltyzoo game-value --from-json"
 
 
 def test_game_value_writes_a_docs_page_s_json_to_the_shipped_copy(tmp_path):

@@ -77,7 +77,8 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
         lo, hi = wilson_interval(saves, n)
         lines.append(f"the finer family, every dash held for the last 1 to {late['blind']} "
                      f"blind cycles (still moving at the kick), {len(late['rows'])} plans "
-                     f"against the grid's Nash kicker, {late['trials']} trials each: the best, "
+                     f"against the grid's Nash kicker, {numbers.count(late['trials'])} trials "
+                     f"each: the best, "
                      f"{label}, played again on fresh seeds ({n} trials), saves "
                      f"{numbers.rate_interval(saves / n, lo, hi)}, "
                      f"{numbers.points(saves / n - gv.value)} against `V_grid`")
@@ -86,7 +87,8 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
         e = watcher["eval"]
         rate, lo, hi = _saves(e)
         lines.append(f"a {watcher['kicker']} kicker trained from scratch against the grid's "
-                     f"Nash keeper for {watcher['train_trials']} trials, then {e['trials']} "
+                     f"Nash keeper for {numbers.count(watcher['train_trials'])} trials, then "
+                     f"{numbers.count(e['trials'])} "
                      f"greedy trials: the keeper saves {numbers.rate_interval(rate, lo, hi)}, "
                      f"{numbers.points(rate - gv.value)} against `V_grid`")
     dqn = checks.get("dqn")
@@ -94,12 +96,14 @@ def _check_lines(checks: Mapping[str, Any], gv: GameValue) -> list[str]:
         e = dqn["eval"]
         rate, lo, hi = _saves(e)
         lines.append(f"a {dqn['keeper']} keeper trained from scratch against the grid's Nash "
-                     f"kicker for {dqn['train_trials']} trials ({dqn['observation']} "
-                     f"observation, the settings of {dqn['settings']}), then {e['trials']} "
+                     f"kicker for {numbers.count(dqn['train_trials'])} trials "
+                     f"({dqn['observation']} "
+                     f"observation, the settings of {dqn['settings']}), then "
+                     f"{numbers.count(e['trials'])} "
                      f"greedy trials: it saves {numbers.rate_interval(rate, lo, hi)}, "
                      f"{numbers.points(rate - gv.value)} against `V_grid`")
         lines.append("its save rate over training, per stretch of "
-                     f"{dqn['curve'][0][0]} trials: "
+                     f"{numbers.count(dqn['curve'][0][0])} trials: "
                      + ", ".join(numbers.rate(s / n, 0) for n, s in dqn["curve"]))
     return lines
 
@@ -118,7 +122,8 @@ def game_value_blocks(gv: GameValue, configs: Sequence[str] = (), level: int = 2
                       f"matrix game of {len(gv.keepers)} scripted keepers (the oracle, and each "
                       f"dash held for 1 to {blind} cycles from the start of the run-up"
                       f"{late}, then the oracle) against "
-                      f"{describe(len(gv.kickers), gv.env)}; {gv.trials} trials in {gv.rounds} "
+                      f"{describe(len(gv.kickers), gv.env)}; {numbers.count(gv.trials)} trials "
+                      f"in {gv.rounds} "
                       f"rounds, each cell played "
                       f"until its 95% Wilson interval's half-width was at most "
                       f"{numbers.points(gv.half_width, signed=False)} (widest: "

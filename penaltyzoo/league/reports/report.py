@@ -61,7 +61,8 @@ def _opening(s: Summary) -> list[Block]:
     """The title, the answer (the headline, at most ten lines), then where it comes from."""
     return [heading(1, f"League `{s['config']}`"), _bullets(_headline_lines(s)),
             _bullets(header_lines(s["provenance"])), paragraph(
-        f"{s['generations']} generations, {s['trials']} trials, {s['entries']} frozen entries. "
+        f"{s['generations']} generations, {numbers.count(s['trials'])} trials, {s['entries']} "
+        f"frozen entries. "
         "Payoffs are keeper save rates: every trial that is not a goal counts for the keeper "
         "(a miss too); the goal rate is 100% minus the save rate. "
         "Exploitability = how far the best-responding entry of the other population moves the "
