@@ -68,9 +68,9 @@ def points(d: Any, digits: int = 1, signed: bool = True) -> str:
 
 def interval(low: Any, high: Any, digits: int = 1, signed: bool = False) -> str:
     """An interval of fractions in percent (or points, ``signed``) without the unit, which the
-    number before it carries: ``"[77.0, 85.0]"``."""
+    number before it carries: ``"[77.0, 85.0]"``; ``"[-, -]"`` when unknown (one seed)."""
     if missing(low) or missing(high):
-        return MISSING
+        return f"[{MISSING}, {MISSING}]"
     sign = "+" if signed else ""
     return f"[{100 * low:{sign}.{digits}f}, {100 * high:{sign}.{digits}f}]"
 

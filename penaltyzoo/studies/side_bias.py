@@ -24,7 +24,7 @@ from scipy.stats import fisher_exact, spearmanr
 
 from penaltyzoo.analysis import numbers
 from penaltyzoo.analysis.figures import pyplot, save_figure
-from penaltyzoo.analysis.report_kit import markdown_table
+from penaltyzoo.analysis.report_kit import markdown_table, present
 from penaltyzoo.analysis.stats import mean_ci, wilson_interval
 from penaltyzoo.analysis.tables import side_bias
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
@@ -312,6 +312,33 @@ def _held_out(mine: pd.DataFrame, theirs: pd.DataFrame, seeds: list[int]) -> lis
             *_findings_of(theirs)]
 
 
+def answer(df: pd.DataFrame) -> list[str]:
+    """The report's answer, for its first lines: how often the thesis's keeper is one-sided,
+    and which variant is one-sided least often."""
+    def line(name: str, what: str) -> str:
+        g = df[df["variant"] == name]
+        return (f"- {what} (`{name}`): one-sided in {_one_sided(g)} of {len(g)} seeds, mean "
+                f"|bias index| {numbers.points(float(g['bias'].abs().mean()), signed=False)}")
+
+    share = df.groupby("variant", sort=False)["weak_side"].agg(
+        lambda w: float(w.isin(["left", "right"]).mean()))
+    least = str(share.idxmin())
+    lines = [line("baseline", "The thesis-faithful curriculum keeper")]
+    if least != "baseline":
+        lines.append(line(least, "One-sided least often"))
+    return [*lines, "- One-sided: Fisher's test of the left and right save rates on target "
+            f"significant at {ALPHA}, on each seed's evaluation trials.", ""]
+
+
+def _per_seed_table(df: pd.DataFrame) -> str:
+    """Every seed's row, its numbers written as the reports write them."""
+    shares = [c for c in ("dead_units_last", "top_action_share") if c in df.columns]
+    shown = present(df.drop(columns=["probe"] + shares))
+    for c in shares:
+        shown[c] = [numbers.rate(x) for x in df[c]]
+    return markdown_table(shown)
+
+
 def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
                     command: str, commits: str = "", held: pd.DataFrame | None = None) -> Path:
     """``<out>/side-bias.md`` and its figures from the runs' per-seed rows ``df`` (``held``:
@@ -319,7 +346,7 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
     fig_dir = out / "side-bias"
     fig_dir.mkdir(parents=True, exist_ok=True)
     table = _summary_table(df)
-    md = ["# Side bias: how often, why, and what fixes it", ""]
+    md = ["# Side bias: how often, why, and what fixes it", "", *answer(df)]
     md += header_lines(provenance(command, seeds))
     if held is not None:
         md.append(f"- held-out seeds: {sorted(set(held['seed']))}")
@@ -339,7 +366,7 @@ def write_side_bias(out: Path, runs: Path, seeds: list[int], df: pd.DataFrame,
     f2 = _figure_dead(df, fig_dir / "dead-units-vs-bias.png")
     md += ["## Figures", "", f"![bias per seed]({fig_dir.name}/{f1.name})", "",
            f"![dead units and bias]({fig_dir.name}/{f2.name})", ""]
-    md += ["## Per seed", "", markdown_table(df.drop(columns=["probe"]).round(3)), ""]
+    md += ["## Per seed", "", _per_seed_table(df), ""]
     if held is not None:
         md += _held_out(df, held, seeds)
     path = out / "side-bias.md"

@@ -24,7 +24,7 @@ from penaltyzoo.studies.future_work.comparisons import comparisons
 from penaltyzoo.studies.future_work.held_out import held_out_section
 from penaltyzoo.studies.future_work.parts import Comparison, MeasureContext, StudyResults
 from penaltyzoo.studies.limits import oracle_limit
-from penaltyzoo.studies.seed_sets import check_held_out
+from penaltyzoo.studies.seed_sets import check_held_out, seeds_text
 from penaltyzoo.train.config import load_config
 from penaltyzoo.train.experiment import aggregate, run_jobs
 
@@ -78,6 +78,23 @@ def _measure(chosen: Sequence[Comparison], r: StudyResults, workers: int | None,
             r.measures[comparison.name] = comparison.measure(context)
 
 
+def answer(chosen: Sequence[Comparison], r: StudyResults) -> list[str]:
+    """The report's answer, for its first lines: how many of the comparisons' targets are met,
+    and which are not (or not measured)."""
+    verdicts = {claim: met for c in chosen if c.targets is not None
+                for claim, met in c.targets(r).items()}
+    missed = [claim for claim, met in verdicts.items() if met is False]
+    unknown = [claim for claim, met in verdicts.items() if met is None]
+    met = len(verdicts) - len(missed) - len(unknown)
+    lines = [f"- **{met} of {len(verdicts)} targets met** on {seeds_text(r.seeds)} (each "
+             "section below says how it was measured)."]
+    if missed:
+        lines.append("- Not met: " + "; ".join(missed) + ".")
+    if unknown:
+        lines.append("- Not measured yet: " + "; ".join(unknown) + ".")
+    return [*lines, ""]
+
+
 def _opening(r: StudyResults, command: str, oracle: dict[str, Any]) -> list[str]:
     on = oracle["noise_on"]
     every = [r] + ([r.held_out] if r.held_out else [])
@@ -118,6 +135,7 @@ def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: P
     env = {k: v for k, v in load_config(configs_dir / "beyond-shaped.toml").env.items()
            if k != "keeper_reward"}
     md = _opening(r, command, oracle_limit(env, LIMIT_TRIALS, seeds[0]))
+    md[2:2] = answer(chosen, r)                         # under the title: the answer first
     for comparison in chosen:
         md += [f"## {comparison.title}", "", *comparison.section(r), ""]
     md += held_out_section(chosen, r)

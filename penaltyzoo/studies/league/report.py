@@ -195,6 +195,13 @@ def config_blocks(config: str, rows: pd.DataFrame, curves: pd.DataFrame,
     return blocks
 
 
+def answer(rows: pd.DataFrame, reference: Callable[[str], GameValue | None]) -> list[str]:
+    """The report's answer, for its first lines: per config, the targets' verdict (one line a
+    config)."""
+    return [f"`{config}`: {targets_verdict(rows[rows['config'] == config], reference(config))}"
+            for config in dict.fromkeys(rows["config"])]
+
+
 def write_study_report(result: Mapping[str, Any], out: Path, prov: Mapping[str, Any],
                        reference: Callable[[str], GameValue | None], expected: str = ""
                        ) -> Path:
@@ -207,7 +214,7 @@ def write_study_report(result: Mapping[str, Any], out: Path, prov: Mapping[str, 
         header.append(f"runs: `{result['runs']}` (one folder per league; rerunning the command "
                       f"resumes them), trained at {result['run_commits']}")
     blocks: list[Block] = [heading(1, "League self-play against the game's equilibrium"),
-                           bullets(header)]
+                           bullets(answer(rows, reference)), bullets(header)]
     if expected:
         blocks.append(paragraph(expected))
     for config in dict.fromkeys(rows["config"]):

@@ -38,7 +38,8 @@ def fig9_rewards(path: Path, runs: Path, seed: int) -> Path:
         ax.set_title(f"{name}, seed {seed}: {len(tr)} training trials", fontsize=10)
         ax.set_ylabel("keeper reward per trial")
         ax.legend(loc="lower right", fontsize=8)
-    axes[-1].set_xlabel("trial")
+    axes[-1].set_xlabel("training trial")
+    fig.suptitle("Keeper reward per training trial (no evaluation trials)", fontsize=11)
     return save_figure(fig, path)
 
 
@@ -66,8 +67,9 @@ def fig11_trials(path: Path, aggs: dict[str, Any], thesis: dict[str, Any]) -> Pa
                 ax.text(i, 0, f"{ph['passed']}/{ph['reached']}\npassed", ha="center",
                         va="bottom", fontsize=7)
         ax.set_xticks(x, labels)
+        ax.set_xlabel("phase")
         ax.set_title(title, fontsize=10)
-        ax.set_ylabel("mean trials to criterion")
+        ax.set_ylabel("training trials to criterion\n(mean over the runs that passed)")
     axes[1].legend(fontsize=8)
     return save_figure(fig, path)
 
@@ -87,15 +89,15 @@ def fig12_captures(path: Path, runs: Path, seed: int) -> Path:
             ax.axvline(g["trial"].iloc[0], color="grey", linestyle=":", linewidth=1)
             ax.text(g["trial"].iloc[0], 0, f" {phase.split('-')[0]}", fontsize=7, rotation=90,
                     va="bottom")
-        ax.set_title(f"{name}, seed {seed}", fontsize=10)
-        ax.set_xlabel("trial")
-        ax.set_ylabel("captures so far")
+        ax.set_title(f"{name}, seed {seed}: training trials only", fontsize=10)
+        ax.set_xlabel("training trial")
+        ax.set_ylabel("captures so far (cumulative)")
     return save_figure(fig, path)
 
 
 def fig10_goals(path: Path, runs: Path, seeds: Sequence[int], goal_width: float) -> Path:
     """Where the curriculum keepers concede, over the evaluations of every seed (Figure 10)."""
-    goals, widths = {}, {}
+    goals, widths, pooled = {}, {}, {}
     for name in ["thesis-sparse-curriculum", "beyond-sparse-curriculum"]:
         ys = []
         for s in seeds:
@@ -105,7 +107,8 @@ def fig10_goals(path: Path, runs: Path, seeds: Sequence[int], goal_width: float)
                 ys.append(ev["crossing_y"].to_numpy(float))
         goals[name] = np.concatenate(ys) if ys else np.array([])
         widths[name] = goal_width
-    return plot_goals_along_line(goals, widths, path)
+        pooled[name] = f"the evaluation trials of {len(ys)} seeds (no training trials)"
+    return plot_goals_along_line(goals, widths, path, pooled=pooled)
 
 
 def write_figures(fig_dir: Path, runs: Path, seeds: Sequence[int], aggs: dict[str, Any],

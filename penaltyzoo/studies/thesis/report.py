@@ -30,11 +30,31 @@ from penaltyzoo.studies.thesis.results import (
     trials_text,
 )
 from penaltyzoo.studies.thesis.rules import rules_section
-from penaltyzoo.studies.thesis.targets import held_out_section, targets_section
+from penaltyzoo.studies.thesis.targets import held_out_section, target_rows, targets_section
 
 
-def _opening(r: Results) -> list[str]:
-    md: list[str] = ["# The thesis's results, reproduced and beaten", ""]
+def answer(r: Results, side: dict[str, Any]) -> list[str]:
+    """The report's answer, for its first lines: the faithful keeper beside the thesis, the
+    beyond keepers beside the physical limit, and the targets met."""
+    a, oracle = r.aggs, r.oracle["noise_on"]["save_rate"]
+    rows = target_rows(a, oracle, side)
+    missed = [what for what, _, met in rows if not met]
+    return [
+        f"- The thesis's keeper as its text describes saves {accuracy_text(a['thesis-shaped'])} "
+        f"with intermediate rewards (the thesis: {numbers.rate(THESIS['shaped']['accuracy'])}) "
+        f"and {accuracy_text(a['thesis-sparse-curriculum'])} through its curriculum (the "
+        f"thesis: {numbers.rate(THESIS['curriculum']['accuracy'])}); accuracy is the greedy "
+        "save rate over 1000 evaluation trials.",
+        f"- The beyond keepers save {accuracy_text(a['beyond-shaped'])} after "
+        f"{numbers.count(a['beyond-shaped']['total_trials_median'])} training trials (median) "
+        f"with intermediate rewards and {accuracy_text(a['beyond-sparse-curriculum'])} through "
+        f"the curriculum; the physical limit (the oracle keeper) is {numbers.rate(oracle)}.",
+        f"- Targets for going past the thesis: {len(rows) - len(missed)} of {len(rows)} met"
+        + (f"; not met: {'; '.join(missed)}." if missed else "."), ""]
+
+
+def _opening(r: Results, side: dict[str, Any]) -> list[str]:
+    md: list[str] = ["# The thesis's results, reproduced and beaten", "", *answer(r, side)]
     md += header_lines(provenance(r.command, list(r.seeds)))
     if r.held_out is not None:
         md.append(f"- held-out seeds: {list(r.held_out.seeds)}")
@@ -172,8 +192,8 @@ def write_reproduction(out: Path, r: Results) -> Path:
     fig_dir = out / "thesis-reproduction"
     fig_dir.mkdir(parents=True, exist_ok=True)
     a = r.aggs
-    md = _opening(r) + _comparison(a) + _physical_limit(r.oracle)
     side = pooled_side_test(r.runs, "beyond-sparse-curriculum", r.seeds)
+    md = _opening(r, side) + _comparison(a) + _physical_limit(r.oracle)
     md += targets_section(a, r.oracle["noise_on"]["save_rate"], side)
     md += _side_ablation(r) + _every_config(a)
     if r.plan.ablation_rows:
