@@ -60,3 +60,11 @@ def test_a_header_without_a_commit_is_refused():
     assert header_problems(read_header("# A study\n\nNo header at all.\n")) == [
         "the header names no commit"]
     assert "outside a git checkout" in header_problems(read_header(_report("unknown")))[0]
+
+
+def test_the_header_is_found_under_the_answer_a_report_opens_with():
+    text = _report(runs=[(HEAD, False)] * 2).replace(
+        "# A study\n", "# A study\n\n- Not met: the target: 3 of 4\n- Targets: 1 of 2 met\n")
+    header = check_header(text, expected_commit=HEAD[:12])
+    assert header.command == "penaltyzoo reproduce thesis --seeds 10"
+    assert [(r.commit, r.runs) for r in header.run_commits] == [(HEAD[:12], 2)]

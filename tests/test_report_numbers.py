@@ -14,6 +14,7 @@ import pytest
 from penaltyzoo.analysis.numbers import RETIRED_TERMS
 from penaltyzoo.analysis.report_kit import render_markdown
 from penaltyzoo.core.provenance import provenance
+from penaltyzoo.core.report_header import read_header
 from penaltyzoo.league.equilibrium.exploitability import measure_league, nash_conv_table
 from penaltyzoo.league.reports.exploitability_report import answer_lines, league_eval_blocks
 from penaltyzoo.league.reports.game_value_report import game_value_blocks
@@ -88,12 +89,13 @@ def test_the_thesis_reproduction(tmp_path, monkeypatch):
     monkeypatch.setattr(thesis_targets, "pooled_side_test", _side)
     monkeypatch.setattr(thesis_report, "write_figures", lambda *a, **k: [])
     limit = {"save_rate": LONG, "trials": 2000, "ci95": [0.95, 0.97777777]}
-    r = Results(runs=tmp_path, seeds=[1, 2, 3], aggs={n: _agg() for n in names},
+    r = Results(runs=tmp_path, seeds=[1, 2, 3], command="cmd", aggs={n: _agg() for n in names},
                 by_config={n: [_summary(LONG), _summary(0.5123456)] * 2 for n in names},
                 oracle={"noise_on": limit, "noise_off": limit},
                 ceiling={"save_rate": 0.51234567, "trials": 1000}, peers=[], plan=plan)
     text = thesis_report.write_reproduction(tmp_path / "out", r).read_text(encoding="utf-8")
     check(text, "Targets for going past the thesis: ")
+    assert read_header(text).command == "cmd"       # the header under the answer is found
     assert "96.7% [95.4, 97.9]" in text            # the accuracy and its interval, clipped
 
 
@@ -116,6 +118,7 @@ def test_the_side_bias_study(tmp_path):
     text = side_bias.write_side_bias(tmp_path / "out", tmp_path, [1, 2, 3], rows,
                                      "cmd").read_text(encoding="utf-8")
     check(text, "The thesis-faithful curriculum keeper (`baseline`): one-sided in")
+    assert read_header(text).command == "cmd"
 
 
 def _study_rows() -> pd.DataFrame:
@@ -136,7 +139,9 @@ def test_the_league_study(tmp_path):
     result = {"rows": _study_rows().to_dict("records"), "curves": curves.to_dict("records")}
     path = write_study_report(result, tmp_path, provenance("cmd", [1, 2]),
                               lambda config: tiny_game())
-    check(path.read_text(encoding="utf-8"), "`league-small`: Targets")
+    text = path.read_text(encoding="utf-8")
+    check(text, "`league-small`: Targets")
+    assert read_header(text).command == "cmd"
 
 
 def test_a_games_page_and_the_league_verdict():

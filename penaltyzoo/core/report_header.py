@@ -39,11 +39,13 @@ class ReportHeader:
 
 
 def read_header(text: str) -> ReportHeader:
-    """The header of a report's Markdown ``text``: the ``- key: value`` bullets that follow its
-    title, up to the first line that is not one."""
+    """The header of a report's Markdown ``text``: the ``- key: value`` bullets from its
+    ``- command:`` line (a report opens with its answer, then this header), or else those that
+    follow its title, up to the first line that is not one."""
     fields: dict[str, str] = {}
     lines = text.splitlines()
-    start = 1 if lines and lines[0].startswith("#") else 0
+    start = next((i for i, line in enumerate(lines) if line.startswith("- command: ")),
+                 1 if lines and lines[0].startswith("#") else 0)
     for line in lines[start:]:
         if not line.strip() and not fields:
             continue

@@ -188,13 +188,18 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
 
 def page(measured: dict[str, GameValue], configs: dict[str, list[str]],
          prov: dict[str, Any]) -> str:
-    """The markdown page of the measured games (``configs``: name -> the configs that play it)."""
-    blocks = [heading(1, "The scenarios' games, measured without learning"), paragraph(INTRO)]
+    """The markdown page of the measured games (``configs``: name -> the configs that play it):
+    the title, the answer (each game's ``V_grid``, a line a game), the provenance, the detail."""
+    answer = [f"`{name}`: `V_grid` = **{numbers.rate_interval(gv.value, *gv.value_interval)}**, "
+              f"what a keeper guarantees with scripted run-up plans mixed at Nash"
+              for name, gv in measured.items()]
+    blocks = [heading(1, "The scenarios' games, measured without learning"), bullets(answer),
+              bullets([line[2:] for line in header_lines(prov)]), paragraph(INTRO)]
     for name, gv in measured.items():
         blocks += game_value_blocks(gv, configs.get(name, []))
     blocks.append(bullets([f"`{c}` plays `{name}`" for name, cs in configs.items()
                            for c in cs]))
-    return "\n".join(header_lines(prov)) + "\n\n" + render_markdown(blocks)
+    return render_markdown(blocks)
 
 
 def rewrite_page(json_file: Path, out: Path) -> Path:
