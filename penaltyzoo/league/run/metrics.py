@@ -207,8 +207,8 @@ def summary_text(state: LeagueState, cfg: Any, metrics: Mapping[str, Any]) -> st
         lines.append("  " + "; ".join(parts))
     for population in ("keeper", "kicker"):
         top = state.ratings.top(population, cfg.ratings.top_k)
-        ranked = ", ".join(f"{r.player} {r.ordinal:.1f} ({r.mu:.1f}±{r.sigma:.1f})"
-                           for r in top.itertuples())
+        ranked = ", ".join(f"{r.player} {numbers.rating(r.ordinal)} ({numbers.rating(r.mu)}"
+                           f"±{numbers.decimal(r.sigma, 2)})" for r in top.itertuples())
         lines.append(f"  top {population}s by ordinal, mu - 3 sigma (mu±sigma): {ranked}")
     return "\n".join(lines)
 
