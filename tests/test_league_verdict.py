@@ -10,9 +10,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import penaltyzoo
+from penaltyzoo.cli.commands.game_value import json_path, rewrite_page
+from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.reports.report_equilibrium import grid_best_response, shot_distribution
-from penaltyzoo.league.reports.verdict import SHIPPED, reference_value, verdict_lines
+from penaltyzoo.league.reports.verdict import (
+    GAME_VALUES,
+    SHIPPED,
+    reference_value,
+    verdict_lines,
+)
 from penaltyzoo.league.run.config import load_league_config
 from penaltyzoo.studies.league.report import meta_table, targets_verdict
 from penaltyzoo.studies.league.study import over_seeds, study_config
@@ -63,12 +71,12 @@ def test_the_verdict_says_what_the_numbers_mean_and_how_far_from_v_grid():
     text = "\n".join(verdict_lines(summary(), tiny_game()))
     assert "league's value is 31.0%" in text and "0% would mean" in text
     assert "guarantees 28.1%" not in text and "guarantees 28.0%" in text
-    assert "V_grid = 45.0% [40.0%, 50.0%]" in text and "17.0 points short of it" in text
-    assert "exploitability 21.0 points" in text
+    assert "V_grid = 45.0% [40.0, 50.0]" in text and "17.0 pts short of it" in text
+    assert "exploitability 21.0 pts" in text
     near = "\n".join(verdict_lines(summary(guaranteed=0.42), tiny_game()))
-    assert "3.0 points short of it, within 5.0 points" in near
+    assert "3.0 pts short of it, within 5.0 pts" in near
     above = "\n".join(verdict_lines(summary(guaranteed=0.47), tiny_game()))
-    assert "2.0 points above it" in above and "league-eval" in above
+    assert "2.0 pts above it" in above and "league-eval" in above
     assert "not measured" in "\n".join(verdict_lines(summary(), None))
     assert "no complete payoff matrix" in verdict_lines({"headline": {}})[0]
 
@@ -110,13 +118,35 @@ def test_the_study_table_counts_the_seeds_that_meet_the_targets(tmp_path):
                          "wall_seconds": [60.0, 120.0, 60.0, 60.0]})
     t = meta_table(rows, tiny_game())            # V_grid 45%: at least 44% and NashConv <= 3
     assert list(t["targets met"]) == ["2 of 2 seeds", "1 of 2 seeds"]
-    assert t["wall time (min)"][0].startswith("1.5 [")
+    assert t["wall time (min)"][0].startswith("1.50 [")
     verdict = targets_verdict(rows, tiny_game())
     assert "reached by psro;" in verdict and "= 44.0%" in verdict
-    assert "missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 > 3 pp)." in verdict
+    assert ("missed by pfsp (seed 1 guarantees 30.0% < 44.0% and NashConv 20.0 pts > 3 pts)."
+            in verdict)
     assert "cannot be checked" in targets_verdict(rows, None)
 
 
-def test_the_shipped_reference_values_are_found_from_the_package():
+def test_the_shipped_reference_values_are_found_from_the_package(tmp_path, monkeypatch):
     # the path is computed from the module's place in the package: a move must not lose it
     assert SHIPPED.is_file(), SHIPPED
+    # package data (setup.py), so that an installed wheel has them (.ci/wheel checks it there)
+    assert SHIPPED.parent == Path(penaltyzoo.__file__).parent / "data" / "game_values"
+    monkeypatch.chdir(tmp_path)                 # no clone's docs/ in sight
+    gv = reference_value(scenario_env("contested"))
+    assert gv is not None and gv.name == "contested"
+    assert reference_value(scenario_env("watching")).name == "watching"
+
+
+@pytest.mark.parametrize("name", ["scenarios", "watching", "watching-both"])
+def test_the_game_pages_are_what_their_shipped_measurements_write(tmp_path, name):
+    # one copy of the measurements (the package data); the docs page is written from it
+    page = rewrite_page(GAME_VALUES / f"{name}.json", tmp_path / f"{name}.md")
+    assert (ROOT / "docs" / f"{name}.md").read_text(encoding="utf-8") == page.read_text(
+        encoding="utf-8"), f"docs/{name}.md is stale: penaltyzoo game-value --from-json"
+
+
+def test_game_value_writes_a_docs_page_s_json_to_the_shipped_copy(tmp_path):
+    clone_docs = GAME_VALUES.parents[2] / "docs"
+    assert json_path(clone_docs / "watching.md") == GAME_VALUES / "watching.json"
+    assert json_path(tmp_path / "contested.md") == tmp_path / "contested.json"
+    assert json_path(clone_docs / "x.md", tmp_path / "y.json") == tmp_path / "y.json"

@@ -30,12 +30,20 @@ POINTS = " pts"      # the unit of a difference of two rates
 
 # The names of the quantities, once: reports and figures use these words for them.
 VOCABULARY = {
-    "save rate": "the keeper's share of trials (or of shots on target, where said) that were "
-                 "not goals",
+    "save rate": "the keeper's share of trials that were not goals, misses included (the "
+                 "RoboCup count, the league's payoff)",
     "goal rate": "the kicker's share of trials that were goals: 100% minus the save rate",
+    "save rate on target": "the share of shots on target (not wide, not off the post) that "
+                           "were not goals: the keeper's own merit, what the side tests use",
+    "catch rate": "the share of trials in which the keeper caught the ball",
     "NashConv": "the sum of both sides' best-response gains against the Nash mixtures, in "
                 "points of save rate",
+    "exploitability": "what a best response takes off (or adds to) the Nash value, in points "
+                      "of save rate",
 }
+# Names the reports used before this glossary, for one quantity or its unit: no report may
+# print them (tests/test_numbers.py reads every report writer's output for them).
+RETIRED_TERMS = ("non-goal rate", "non_goal_rate", "overall save rate", " pp", "(pp)")
 
 
 def missing(value: Any) -> bool:
@@ -60,9 +68,9 @@ def points(d: Any, digits: int = 1, signed: bool = True) -> str:
 
 def interval(low: Any, high: Any, digits: int = 1, signed: bool = False) -> str:
     """An interval of fractions in percent (or points, ``signed``) without the unit, which the
-    number before it carries: ``"[77.0, 85.0]"``."""
+    number before it carries: ``"[77.0, 85.0]"``; ``"[-, -]"`` when unknown (one seed)."""
     if missing(low) or missing(high):
-        return MISSING
+        return f"[{MISSING}, {MISSING}]"
     sign = "+" if signed else ""
     return f"[{100 * low:{sign}.{digits}f}, {100 * high:{sign}.{digits}f}]"
 
@@ -86,8 +94,9 @@ def rating(x: Any) -> str:
 
 
 def count(n: Any) -> str:
-    """A count with thousands separators: ``"12,000"``."""
-    return MISSING if missing(n) else f"{int(n):,}"
+    """A count (or a mean or median of counts, rounded) with thousands separators:
+    ``"12,000"``."""
+    return MISSING if missing(n) else f"{float(n):,.0f}"
 
 
 def decimal(x: Any, significant: int = 3) -> str:

@@ -7,9 +7,10 @@ grid's best response to the same mixture.
 The grid's best response to a mixture of kicker entries needs no new trials: a frozen kicker's
 shots are the discrete shots of the scenario, so its shot distribution is read from its
 evaluation records, and each plan's save rate against the mixture is its measured row of the
-grid (docs/scenarios.json) weighted by that distribution.  A grid whose kickers are the timed
-strategies of a kicker that may wait (``watching``) cannot be read that way (a trial's shot does
-not say when, or in answer to what, it was struck), so there the estimate is not made.
+grid (penaltyzoo/data/game_values/scenarios.json) weighted by that distribution.  A grid
+whose kickers are the timed strategies of a kicker that may wait (``watching``) cannot be read
+that way (a trial's shot does not say when, or in answer to what, it was struck), so there the
+estimate is not made.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import Block, bullets, heading, paragraph, pct, table
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.report_kit import Block, bullets, heading, paragraph, table
 from penaltyzoo.league.equilibrium.exploitability import nash_conv_table
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.reports.exploitability_report import league_eval_blocks
@@ -99,10 +101,11 @@ def psro_rows(summary: Mapping[str, Any], state: LeagueState, records: pd.DataFr
     rows = []
     for r in best_responses(summary, state, records, gv):
         row = {"keeper": r["keeper"], "trained against": ", ".join(
-            f"{k} {w:.2f}" for k, w in sorted(r["mixture"].items(), key=lambda kv: -kv[1])),
-            "its save rate": pct(r["rate"])}
+            f"{k} {numbers.rate(w)}"
+            for k, w in sorted(r["mixture"].items(), key=lambda kv: -kv[1])),
+            "its save rate": numbers.rate(r["rate"])}
         if r["grid_plan"] is not None:
-            row["grid's best response"] = f"{r['grid_plan']} {pct(r['grid_rate'])}"
+            row["grid's best response"] = f"{r['grid_plan']} {numbers.rate(r['grid_rate'])}"
         rows.append(row)
     return pd.DataFrame(rows)
 

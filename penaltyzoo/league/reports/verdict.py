@@ -1,7 +1,8 @@
 """A finished league's numbers in words: what its value and exploitability mean, set beside the
-scenario's value without learning (``V_grid``, measured by ``penaltyzoo game-value`` and kept in
-``docs/scenarios.json``).  ``penaltyzoo league`` prints these lines and the report opens with
-them, so that no one has to guess whether "exploitability 0.000" is broken or perfect.
+scenario's value without learning (``V_grid``, measured by ``penaltyzoo game-value`` and shipped
+with the package in ``penaltyzoo/data/game_values/``).  ``penaltyzoo league`` prints these lines
+and the report opens with them, so that no one has to guess whether "exploitability 0.000" is
+broken or perfect.
 """
 
 from __future__ import annotations
@@ -10,18 +11,22 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.game_value import game_of
 from penaltyzoo.league.reports.game_value_report import load_game_values
 
-# the measured games that ship with the package's source, in the repository's docs/, the first
-# that holds a game its reference: contested's, then watching's, whose finer plan family
-# (``--family both``, the late dashes a watching kicker sees late or not at all) contains the
-# other and is the value a keeper can guarantee there
+# the measured games that ship with the package (package data, so that an installed wheel has
+# them too), the first that holds a game its reference: contested's, then watching's, whose finer
+# plan family (``--family both``, the late dashes a watching kicker sees late or not at all)
+# contains the other and is the value a keeper can guarantee there
 SHIPPED_NAMES = ("scenarios.json", "watching-both.json", "watching.json")
-DOCS = Path(__file__).resolve().parents[3] / "docs"     # the clone's docs/
-SHIPPED = DOCS / "scenarios.json"
-REFERENCE_PATHS = (*(Path("docs") / n for n in SHIPPED_NAMES), *(DOCS / n for n in SHIPPED_NAMES))
+GAME_VALUES = Path(__file__).resolve().parents[2] / "data" / "game_values"
+SHIPPED = GAME_VALUES / "scenarios.json"
+# a measurement of the user's own (``penaltyzoo game-value`` run in the working directory writes
+# docs/NAME.json) comes before the shipped one
+REFERENCE_PATHS = (*(Path("docs") / n for n in SHIPPED_NAMES),
+                   *(GAME_VALUES / n for n in SHIPPED_NAMES))
 # how close to V_grid a league's Nash keeper should come (issue 12's target for league-small)
 NEAR = 0.05
 
@@ -30,7 +35,8 @@ def reference_value(env_kwargs: Mapping[str, Any],
                     paths: Iterable[str | Path] = REFERENCE_PATHS) -> GameValue | None:
     """The measured ``V_grid`` of the game ``env_kwargs`` plays, from the first of ``paths``
     that holds it (the same options, less what only a learner reads; by default the working
-    directory's docs/, then the shipped ones, :data:`SHIPPED_NAMES`); None if none does."""
+    directory's docs/, then the shipped ones, :data:`SHIPPED_NAMES` in :data:`GAME_VALUES`);
+    None if none does."""
     game = game_of(env_kwargs)
     for path in paths:
         path = Path(path)
@@ -47,11 +53,12 @@ def reference_value(env_kwargs: Mapping[str, Any],
 
 
 def _pct(x: float) -> str:
-    return f"{100 * x:.1f}%"
+    return numbers.rate(x)
 
 
 def _points(x: float) -> str:
-    return f"{100 * abs(x):.1f} points"
+    """A gap whose direction the words say: unsigned."""
+    return numbers.points(abs(x), signed=False)
 
 
 def shipped_doc(gv: GameValue) -> str:
@@ -77,7 +84,7 @@ def _nash_keeper(h: Mapping[str, Any], gv: GameValue | None) -> list[str]:
                  f"{_points(gap)} short of it, within {_points(NEAR)}" if gap <= NEAR else
                  f"{_points(gap)} short of it")
         lines.append(f"Without learning, scripted run-up plans mixed at Nash guarantee "
-                     f"V_grid = {_pct(gv.value)} [{_pct(lo)}, {_pct(hi)}] in this game "
+                     f"V_grid = {numbers.rate_interval(gv.value, lo, hi)} in this game "
                      f"(`{gv.name}`, {shipped_doc(gv)}): the league's Nash keeper is {where}. "
                      "Its guarantee is read from the league's own evaluation trials, which "
                      "also chose its mixture, so it leans high; `penaltyzoo league-eval "

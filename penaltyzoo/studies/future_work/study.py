@@ -17,13 +17,14 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.analysis import numbers
 from penaltyzoo.core.files import atomic_write_text, json_default
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
 from penaltyzoo.studies.future_work.comparisons import comparisons
 from penaltyzoo.studies.future_work.held_out import held_out_section
 from penaltyzoo.studies.future_work.parts import Comparison, MeasureContext, StudyResults
 from penaltyzoo.studies.limits import oracle_limit
-from penaltyzoo.studies.seed_sets import check_held_out
+from penaltyzoo.studies.seed_sets import check_held_out, seeds_text
 from penaltyzoo.train.config import load_config
 from penaltyzoo.train.experiment import aggregate, run_jobs
 
@@ -77,6 +78,23 @@ def _measure(chosen: Sequence[Comparison], r: StudyResults, workers: int | None,
             r.measures[comparison.name] = comparison.measure(context)
 
 
+def answer(chosen: Sequence[Comparison], r: StudyResults) -> list[str]:
+    """The report's answer, for its first lines: how many of the comparisons' targets are met,
+    and which are not (or not measured)."""
+    verdicts = {claim: met for c in chosen if c.targets is not None
+                for claim, met in c.targets(r).items()}
+    missed = [claim for claim, met in verdicts.items() if met is False]
+    unknown = [claim for claim, met in verdicts.items() if met is None]
+    met = len(verdicts) - len(missed) - len(unknown)
+    lines = [f"- **{met} of {len(verdicts)} targets met** on {seeds_text(r.seeds)} (each "
+             "section below says how it was measured)."]
+    if missed:
+        lines.append("- Not met: " + "; ".join(missed) + ".")
+    if unknown:
+        lines.append("- Not measured yet: " + "; ".join(unknown) + ".")
+    return [*lines, ""]
+
+
 def _opening(r: StudyResults, command: str, oracle: dict[str, Any]) -> list[str]:
     on = oracle["noise_on"]
     every = [r] + ([r.held_out] if r.held_out else [])
@@ -92,10 +110,10 @@ def _opening(r: StudyResults, command: str, oracle: dict[str, Any]) -> list[str]
             "row) as mean (median, IQR; runs that passed), greedy accuracy over 1000 evaluation "
             "trials against the thesis's [-30, 30] kicker as a mean over seeds with a 95% t "
             "interval. Physics: preset `hfo_code`, noise on.", "",
-            f"**Physical limit.** The oracle keeper saves {100 * on['save_rate']:.1f}% "
-            f"[{100 * on['ci95'][0]:.1f}%, {100 * on['ci95'][1]:.1f}%] of {on['trials']} shots "
-            f"of the thesis's kicker with noise on, "
-            f"{100 * oracle['noise_off']['save_rate']:.1f}% with noise off.", ""]
+            f"**Physical limit.** The oracle keeper saves "
+            f"{numbers.rate_interval(on['save_rate'], *on['ci95'])} of "
+            f"{numbers.count(on['trials'])} shots of the thesis's kicker with noise on, "
+            f"{numbers.rate(oracle['noise_off']['save_rate'])} with noise off.", ""]
 
 
 def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: Path,
@@ -117,6 +135,7 @@ def reproduce_future(seeds: Sequence[int], runs: Path, out: Path, configs_dir: P
     env = {k: v for k, v in load_config(configs_dir / "beyond-shaped.toml").env.items()
            if k != "keeper_reward"}
     md = _opening(r, command, oracle_limit(env, LIMIT_TRIALS, seeds[0]))
+    md[2:2] = answer(chosen, r)                         # under the title: the answer first
     for comparison in chosen:
         md += [f"## {comparison.title}", "", *comparison.section(r), ""]
     md += held_out_section(chosen, r)

@@ -14,7 +14,8 @@ from typing import Any
 
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import MISSING, number, pct
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.numbers import MISSING
 from penaltyzoo.analysis.stats import mean_ci, median_iqr
 from penaltyzoo.core.provenance import header_lines, provenance, run_commits
 from penaltyzoo.studies.sb3_peer import SB3_STEPS_PER_TRIAL
@@ -29,11 +30,31 @@ from penaltyzoo.studies.thesis.results import (
     trials_text,
 )
 from penaltyzoo.studies.thesis.rules import rules_section
-from penaltyzoo.studies.thesis.targets import held_out_section, targets_section
+from penaltyzoo.studies.thesis.targets import held_out_section, target_rows, targets_section
 
 
-def _opening(r: Results) -> list[str]:
-    md: list[str] = ["# The thesis's results, reproduced and beaten", ""]
+def answer(r: Results, side: dict[str, Any]) -> list[str]:
+    """The report's answer, for its first lines: the faithful keeper beside the thesis, the
+    beyond keepers beside the physical limit, and the targets met."""
+    a, oracle = r.aggs, r.oracle["noise_on"]["save_rate"]
+    rows = target_rows(a, oracle, side)
+    missed = [what for what, _, met in rows if not met]
+    return [
+        f"- The thesis's keeper as its text describes saves {accuracy_text(a['thesis-shaped'])} "
+        f"with intermediate rewards (the thesis: {numbers.rate(THESIS['shaped']['accuracy'])}) "
+        f"and {accuracy_text(a['thesis-sparse-curriculum'])} through its curriculum (the "
+        f"thesis: {numbers.rate(THESIS['curriculum']['accuracy'])}); accuracy is the greedy "
+        "save rate over 1000 evaluation trials.",
+        f"- The beyond keepers save {accuracy_text(a['beyond-shaped'])} after "
+        f"{numbers.count(a['beyond-shaped']['total_trials_median'])} training trials (median) "
+        f"with intermediate rewards and {accuracy_text(a['beyond-sparse-curriculum'])} through "
+        f"the curriculum; the physical limit (the oracle keeper) is {numbers.rate(oracle)}.",
+        f"- Targets for going past the thesis: {len(rows) - len(missed)} of {len(rows)} met"
+        + (f"; not met: {'; '.join(missed)}." if missed else "."), ""]
+
+
+def _opening(r: Results, side: dict[str, Any]) -> list[str]:
+    md: list[str] = ["# The thesis's results, reproduced and beaten", "", *answer(r, side)]
     md += header_lines(provenance(r.command, list(r.seeds)))
     if r.held_out is not None:
         md.append(f"- held-out seeds: {list(r.held_out.seeds)}")
@@ -63,7 +84,7 @@ def _comparison(a: dict[str, Any]) -> list[str]:
     rows = [
         _beside(a, "intermediate reward: trials to criterion", str(THESIS["shaped"]["trials"]),
                 "shaped", trials_text),
-        _beside(a, "intermediate reward: accuracy", pct(THESIS["shaped"]["accuracy"]),
+        _beside(a, "intermediate reward: accuracy", numbers.rate(THESIS["shaped"]["accuracy"]),
                 "shaped", accuracy_text),
     ]
     for i, t in enumerate(THESIS["curriculum"]["phases"]):
@@ -72,7 +93,7 @@ def _comparison(a: dict[str, Any]) -> list[str]:
     rows += [
         _beside(a, "curriculum: all phases", str(sum(THESIS["curriculum"]["phases"])),
                 "sparse-curriculum", trials_text),
-        _beside(a, "curriculum: accuracy", pct(THESIS["curriculum"]["accuracy"]),
+        _beside(a, "curriculum: accuracy", numbers.rate(THESIS["curriculum"]["accuracy"]),
                 "sparse-curriculum", accuracy_text),
         _beside(a, "no intermediate reward, no curriculum", THESIS["direct"], "sparse-direct",
                 trials_text),
@@ -87,9 +108,10 @@ def _comparison(a: dict[str, Any]) -> list[str]:
 def _physical_limit(oracle: dict[str, Any]) -> list[str]:
     on, off = oracle["noise_on"], oracle["noise_off"]
     return [f"**Physical limit.** The oracle keeper (`agents/keepers.py`: it predicts where the "
-            f"ball meets its line and dashes there) saves {pct(on['save_rate'])} "
-            f"[{pct(on['ci95'][0])}, {pct(on['ci95'][1])}] of {on['trials']} shots of the "
-            f"thesis's kicker with noise on and {pct(off['save_rate'])} with noise off.", ""]
+            f"ball meets its line and dashes there) saves "
+            f"{numbers.rate_interval(on['save_rate'], *on['ci95'])} of "
+            f"{numbers.count(on['trials'])} shots of the thesis's kicker with noise on and "
+            f"{numbers.rate(off['save_rate'])} with noise off.", ""]
 
 
 def _side_ablation(r: Results) -> list[str]:
@@ -99,10 +121,11 @@ def _side_ablation(r: Results) -> list[str]:
         side = pooled_side_test(r.runs, name, r.seeds)
         pooled = side["pooled"]
         rows.append([what, trials_text(r.aggs[name]), accuracy_text(r.aggs[name]),
-                     f"{pct(pooled.get('save_rate_left', math.nan))} / "
-                     f"{pct(pooled.get('save_rate_right', math.nan))}",
+                     f"{numbers.rate(pooled.get('save_rate_left', math.nan))} / "
+                     f"{numbers.rate(pooled.get('save_rate_right', math.nan))}",
                      f"{side['significant_seeds']} of {side['seeds']}",
-                     f"{pooled.get('weak_side')} (p={pooled.get('p_value', math.nan):.3g})"])
+                     f"{pooled.get('weak_side')} "
+                     f"(p={numbers.p_value(pooled.get('p_value', math.nan))})"])
     return ["### The weak side: a symmetric network against mirror augmentation", "",
             f"`{base}` with its mirror-equivariant Q-network (`symmetric = true`: Q(s, a) is "
             "the mean of the MLP's Q(s, a) and Q(mirror s, mirror a), so a reflected state "
@@ -116,7 +139,7 @@ def _side_ablation(r: Results) -> list[str]:
 
 def _every_config(a: dict[str, Any]) -> list[str]:
     rows = [[n, str(g["runs"]), str(g["failures"]), trials_text(g), accuracy_text(g),
-             number(g["wall_seconds_median"], ".1f")] for n, g in a.items()]
+             numbers.decimal(g["wall_seconds_median"])] for n, g in a.items()]
     return ["## Every config", "", md_table(
         ["config", "runs", "failed", "trials to criterion, mean (median, IQR)",
          "accuracy, mean [95% CI]", "median wall s"], rows), ""]
@@ -131,7 +154,7 @@ def _ablations(a: dict[str, Any], ablation_rows: list[tuple[str, str, str]]) -> 
             if b == base:
                 d = a[name]["accuracy_mean"] - full["accuracy_mean"]
                 rows.append([base, label, trials_text(a[name]), accuracy_text(a[name]),
-                             pct(d, 1, " points", "+")])
+                             numbers.points(d)])
     return ["## What each ingredient contributes", "",
             "Each row takes one ingredient away from a beyond config (the rest unchanged), "
             "under the same seeds.", "",
@@ -145,12 +168,12 @@ def _peers(peers: list[dict[str, Any]], ours: dict[str, Any]) -> list[str]:
         passed = g["trials_to_criterion"].dropna()
         med = median_iqr(passed.tolist())[0] if len(passed) else math.nan
         m, lo, hi = mean_ci(g["accuracy"].tolist())
-        rows.append([variant, f"{len(passed)}/{len(g)}", number(med, ".0f"),
-                     f"{pct(m)} [{pct(lo)}, {pct(hi)}]",
-                     number(float(g["wall_seconds"].median()), ".1f")])
+        rows.append([variant, f"{len(passed)}/{len(g)}", numbers.count(med),
+                     numbers.rate_interval(m, lo, hi),
+                     numbers.decimal(float(g["wall_seconds"].median()))])
     rows.append(["penaltyzoo beyond-shaped", f"{ours['runs'] - ours['failures']}/{ours['runs']}",
-                 number(ours["total_trials_median"], ".0f"), accuracy_text(ours),
-                 number(ours["wall_seconds_median"], ".1f")])
+                 numbers.count(ours["total_trials_median"]), accuracy_text(ours),
+                 numbers.decimal(ours["wall_seconds_median"])])
     return ["## A peer: Stable-Baselines3's DQN on `penaltyzoo/Keeper-v0`", "",
             "Same env, kicker, criterion and trial budget as beyond-shaped (SB3 stops at 25 "
             "saves in a row or at the budget, then 1000 greedy trials), measured in the same "
@@ -169,8 +192,8 @@ def write_reproduction(out: Path, r: Results) -> Path:
     fig_dir = out / "thesis-reproduction"
     fig_dir.mkdir(parents=True, exist_ok=True)
     a = r.aggs
-    md = _opening(r) + _comparison(a) + _physical_limit(r.oracle)
     side = pooled_side_test(r.runs, "beyond-sparse-curriculum", r.seeds)
+    md = _opening(r, side) + _comparison(a) + _physical_limit(r.oracle)
     md += targets_section(a, r.oracle["noise_on"]["save_rate"], side)
     md += _side_ablation(r) + _every_config(a)
     if r.plan.ablation_rows:
