@@ -19,6 +19,7 @@ import numpy as np
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.envs.actions import CATCH, shot_label
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.timing import WAIT
 from penaltyzoo.league.equilibrium.exact_oracle import OracleReaction
 from penaltyzoo.sim.batched.engine import BatchedSimulator
 
@@ -42,14 +43,19 @@ class Replicates:
 class ExactGame:
     """The batched game of the env ``env_kwargs`` (a scenario's keyword arguments)."""
 
+    watching = False      # whether the kicker may wait (``exact_watching.WatchingGame``)
+
     def __init__(self, env_kwargs: Mapping[str, Any], chunk: int = CHUNK) -> None:
         env = raw_env(**dict(env_kwargs))
-        if getattr(env, "kicker_may_wait", False):
-            raise ValueError("exact responses here need a kicker that cannot see the keeper "
-                             "(contested-like scenarios); this one may wait and watch")
+        if bool(getattr(env, "kicker_may_wait", False)) != self.watching:
+            raise ValueError("ExactGame needs a kicker that cannot see the keeper "
+                             "(contested-like scenarios), WatchingGame one that may wait "
+                             f"(watching-like); this env has kicker_may_wait="
+                             f"{env.kicker_may_wait}")
         self.preset, self.noise = env.preset, env.sim.noise
         self.keeper_actions = tuple(env.keeper_action_table)
-        self.kicker_actions = tuple(env.kicker_action_table)
+        # the shots (a kicker that may wait has the wait as its table's last entry)
+        self.kicker_actions = tuple(a for a in env.kicker_action_table if a.kind != WAIT.kind)
         self.run_up, self.max_cycles = int(env.run_up_cycles), int(env.max_cycles)
         self.blind = self.run_up + 1
         self.reaction = OracleReaction(self.preset, self.keeper_actions)
