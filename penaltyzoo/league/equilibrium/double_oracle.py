@@ -54,7 +54,7 @@ def _grow(matrix: np.ndarray, payoff: Payoff, keepers: list, kickers: list, rows
     measuring only the new cells."""
     out = np.zeros((len(keepers), len(kickers)))
     out[:rows, :cols] = matrix
-    if len(kickers) > cols:
+    if len(kickers) > cols and rows:
         out[:rows, cols:] = payoff(keepers[:rows], kickers[cols:])
     if len(keepers) > rows:
         out[rows:, :] = payoff(keepers[rows:], kickers)

@@ -101,12 +101,14 @@ def _oracles(game: ExactGame, cell_trials: int, fresh: int, seed: int, keeper_ar
 
 def solve_exact(game: ExactGame, start_sequences: Any, start_kickers: list,
                 iterations: int = 6, tol: float = 0.01, cell_trials: int = 2000,
-                fresh: int = 20_000, kicker_trials: int = 1000, seed: int = 0,
+                fresh: int = 4000, kicker_trials: int = 1000, seed: int = 0,
                 judge_trials: int | None = None, **keeper_args: Any) -> Solution:
     """The double oracle on ``game`` (an :class:`ExactGame`, its kickers shot indices, or a
-    :class:`WatchingGame`, its kickers rules) from the given strategies, then the fresh
-    judgement on ``judge_trials`` trials a figure (default ``fresh``).  ``keeper_args`` go to
-    the keeper's screen (``sequences``: the candidates, default all)."""
+    :class:`WatchingGame`, its kickers rules) from the given strategies, each best response
+    measured again on ``fresh`` trials (what the loop stops on), then the fresh judgement on
+    ``judge_trials`` trials a figure (default ``fresh``; 20,000 gives intervals within +-1
+    point).  ``keeper_args`` go to the keeper's screen (``sequences``: the candidates, default
+    all)."""
     payoff, keeper_oracle, kicker_oracle = _oracles(game, cell_trials, fresh, seed,
                                                     keeper_args, kicker_trials)
     oracle = double_oracle(payoff, keeper_oracle, kicker_oracle,

@@ -82,9 +82,12 @@ def _cells(game: WatchingGame, S: np.ndarray, trials: int, rng: np.random.Genera
     return out
 
 
-def _induction(game: WatchingGame, S: np.ndarray, w: np.ndarray,
+def backward_induction(game: WatchingGame, S: np.ndarray, w: np.ndarray,
                cells: list[tuple[np.ndarray, np.ndarray]]) -> tuple[PrefixPolicy, float]:
-    """The backward induction's policy and its value (on the cells)."""
+    """The backward induction's policy and its value, on ``cells`` (per cycle t: the sorted
+    codes of the prefixes of length t + 1 and the goal rates ``g[q, j]``, as :func:`_cells`
+    measures them or any table gives them)."""
+    S, w = S[w > 0], w[w > 0] / w[w > 0].sum()       # a node's mass is never 0
     n_act = len(game.keeper_actions)
     actions: list[dict[int, int]] = [{} for _ in range(game.blind)]
     shots: list[dict[int, int]] = [{} for _ in range(game.blind)]
@@ -144,7 +147,7 @@ def watching_kicker_response(game: WatchingGame, sequences: np.ndarray, weights:
     S, w = checked_mixture(game, sequences, weights)
     choose, judge = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
     cells = _cells(game, S, int(trials), choose)
-    policy, tree_value = _induction(game, S, w, cells)
+    policy, tree_value = backward_induction(game, S, w, cells)
     n_act = len(game.keeper_actions)
     timed = np.stack([w @ g[np.searchsorted(codes, prefix_codes(S, t + 1, n_act))]
                       for t, (codes, g) in enumerate(cells)])      # (cycle, shot)
