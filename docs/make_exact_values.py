@@ -24,7 +24,8 @@ from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.equilibrium.exact_game import ExactGame
 from penaltyzoo.league.equilibrium.exact_solution import Solution, solve_exact
 from penaltyzoo.league.equilibrium.exact_watching import WatchingGame
-from penaltyzoo.league.equilibrium.watching_kicker import shot_cycles
+from penaltyzoo.league.equilibrium.watching_kicker import prefix_codes, shot_cycles
+from penaltyzoo.league.equilibrium.watching_kickers import PrefixPolicy
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from exact_values_page import render  # noqa: E402  (docs/ is not a package)
@@ -50,11 +51,14 @@ def _kicker_record(game: ExactGame, kicker: object, keepers: list) -> dict:
     if isinstance(kicker, (int, np.integer)):
         a = game.kicker_actions[int(kicker)]
         return {"label": f"shot {a.angle:+.1f} deg, power {a.power:g}", "cycle": game.run_up}
-    label = getattr(kicker, "label", str(kicker))
-    out: dict = {"label": label}
-    if hasattr(kicker, "actions"):
-        cycles = shot_cycles(kicker, np.asarray(keepers, np.int64))
-        out["cycles_against_support"] = [int(c) for c in cycles]
+    out: dict = {"label": getattr(kicker, "label", str(kicker))}
+    if isinstance(kicker, PrefixPolicy):
+        S = np.asarray(keepers, np.int64)
+        cycles = shot_cycles(kicker, S)
+        codes = [int(prefix_codes(S[k:k + 1], c, kicker.n_actions)[0])
+                 for k, c in enumerate(cycles)]
+        out["against_support"] = [[int(c), int(kicker.actions[c][code])]
+                                  for c, code in zip(cycles, codes, strict=True)]
     return out
 
 
@@ -90,8 +94,11 @@ def main() -> None:
         sol = solve_exact(game, keepers, kickers, iterations=args.iterations,
                           cell_trials=args.cell_trials, fresh=args.fresh, seed=args.seed,
                           judge_trials=args.judge_trials)
+        # read again: another run of this command may have written another scenario since
+        data = json.loads(JSON.read_text()) if JSON.is_file() else {"games": {}}
         data["games"][scenario] = record(game, sol, time.perf_counter() - wall)
-        data["command"] = "python docs/make_exact_values.py " + " ".join(sys.argv[1:])
+        data["games"][scenario]["command"] = ("python docs/make_exact_values.py "
+                                              + " ".join(sys.argv[1:]))
         atomic_write_json(JSON, data)
         print(scenario, sol.gains, f"{time.perf_counter() - wall:.0f} s", flush=True)
     atomic_write_text(PAGE, render(data))
