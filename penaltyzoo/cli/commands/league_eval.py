@@ -55,9 +55,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dqn-eval-trials", type=int, default=2000,
                    help="greedy trials of the fresh keeper (default 2000)")
     p.add_argument("--exact-trials", type=int, default=0,
-                   help="contested-like games: the keeper's exact best response (every blind "
-                   "run-up then the oracle), measured on this many fresh trials (default 0: "
-                   "none; 20000 takes about 2 minutes)")
+                   help="the exact best response, measured on this many fresh trials: in "
+                   "contested-like games the keeper's (every blind run-up then the oracle; "
+                   "20000 takes about 2 minutes), in watching-like ones the kicker's (backward "
+                   "induction over the Nash keeper's sampled run-ups, beside the best blind "
+                   "timed shot) (default 0: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the measurements (default 0)")
     add_backend_arguments(p)
     add_progress_argument(p)
