@@ -55,6 +55,7 @@ nav:
       - The league scenarios: scenarios.md
       - Watching: watching.md
       - Watching, both: watching-both.md
+      - Exact values and equilibria: exact-values.md
   - Guides:
       - Training: guides/training.md
       - Leagues and self-play: guides/leagues.md

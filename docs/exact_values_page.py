@@ -5,6 +5,8 @@ Sides are the keeper's: +y, a positive angle, is its left."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 CYCLE_MS = 100      # the simulator's cycle (rcssserver's 100 ms)
@@ -30,7 +32,10 @@ def keeper_words(seq: list[int], actions: list[list]) -> str:
             parts.append(f"dashes at {power:g}% power to its {side} for {n} cycle"
                          f"{'s' * (n > 1)}")
         t = run
-    return ", then ".join(parts) + ", then reacts to the ball (the oracle)"
+    words = ", then ".join(parts)
+    if not words.startswith("stands"):
+        words = "from the start of the run-up " + words
+    return words + ", then reacts to the ball (the oracle)"
 
 
 def _drift(seq: list[int], actions: list[list]) -> float:
@@ -87,6 +92,10 @@ def game_section(name: str, game: dict) -> list[str]:
 
 
 def kicker_words(k: dict, game: dict) -> str:
+    shot = re.fullmatch(r"shot ([-+0-9.]+) deg, power ([0-9.]+)", k["label"])
+    if shot:
+        angle, power = float(shot[1]), float(shot[2])
+        return f"shoots {_where(angle)} at power {power:g}, after the run-up"
     if "against_support" not in k:
         return k["label"]
     moves = [f"against `{''.join(map(str, seq))}` it shoots at cycle {c} "
@@ -95,11 +104,15 @@ def kicker_words(k: dict, game: dict) -> str:
     return f"{k['label']}: " + "; ".join(moves)
 
 
+def _where(angle: float) -> str:
+    if angle == 0:
+        return "down the middle"
+    return f"{abs(angle):.1f} deg to the keeper's {_side(angle)}"
+
+
 def _shot(game: dict, j: int) -> str:
     power, angle = game["kicker_actions"][j]
-    where = "down the middle" if angle == 0 else \
-        f"{abs(angle):.1f} deg to the keeper's {_side(angle)}"
-    return f"{where}, power {power:g}"
+    return f"{_where(angle)}, power {power:g}"
 
 
 def render(data: dict) -> str:

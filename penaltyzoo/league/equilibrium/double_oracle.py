@@ -48,6 +48,13 @@ class DoubleOracle:
         return self.history[-1][3], self.history[-1][4]
 
 
+def _same_kicker(a: Any, b: Any) -> bool:
+    """Kickers named by an index are the same if equal; others (rules) only if identical."""
+    if isinstance(a, (int, np.integer)) and isinstance(b, (int, np.integer)):
+        return int(a) == int(b)
+    return a is b
+
+
 def _grow(matrix: np.ndarray, payoff: Payoff, keepers: list, kickers: list, rows: int,
           cols: int) -> np.ndarray:
     """The matrix of ``keepers`` x ``kickers`` from the one of their first ``rows`` x ``cols``,
@@ -83,7 +90,7 @@ def double_oracle(payoff: Payoff, keeper_oracle: Oracle, kicker_oracle: Oracle,
         kicker, low = kicker_oracle(keepers, x)
         history.append((len(keepers), len(kickers), float(value), float(low), float(up)))
         new_keeper = not any(same(keeper, k) for k in keepers)
-        new_kicker = low < value - tol / 2
+        new_kicker = low < value - tol / 2 and not any(_same_kicker(kicker, k) for k in kickers)
         if up - low <= tol or not (new_keeper or new_kicker) or i == iterations - 1:
             break
         rows, cols = len(keepers), len(kickers)
