@@ -57,6 +57,11 @@ def keeper_summary(game: dict) -> list[str]:
             f"{100 * x[drift == 0].sum():.0f}%"]
 
 
+def _pct(m: dict) -> str:
+    lo, hi = m["interval"]
+    return f"{100 * m['goals'] / m['trials']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}]"
+
+
 def _gain_line(name: str, g: list[float]) -> str:
     value, lo, hi = (100 * v for v in g)
     return f"{name}: {value:.1f} points [{lo:.1f}, {hi:.1f}]"
@@ -85,6 +90,14 @@ def game_section(name: str, game: dict) -> list[str]:
             lines.append(f"- {100 * w:.0f}%: {keeper_words(seq, game['keeper_actions'])} "
                          f"(`{''.join(map(str, seq))}`)")
     lines += ["", "The kicker's equilibrium strategy:", ""]
+    reply = game.get("kicker_reply")
+    if reply:
+        tree, blind = reply["tree"], reply["blind"]
+        lines += [f"- against the equilibrium keeper, the kicker that watches (the backward "
+                  f"induction over the keeper's run-up) scores {_pct(tree)}; the best kicker "
+                  f"that sees only its own observation, one shot at one cycle "
+                  f"({_shot(game, blind['shot'])} at cycle {blind['cycle']}), {_pct(blind)} "
+                  f"({tree['trials']:,} fresh trials each)"]
     for k, w in sorted(zip(game["kickers"], game["y"], strict=True), key=lambda p: -p[1]):
         if w > 1e-3:
             lines.append(f"- {100 * w:.0f}%: {kicker_words(k, game)}")
@@ -96,11 +109,19 @@ def kicker_words(k: dict, game: dict) -> str:
     if shot:
         angle, power = float(shot[1]), float(shot[2])
         return f"shoots {_where(angle)} at power {power:g}, after the run-up"
+    timed = re.fullmatch(r"timed\[(\d+)@(\d+)\]", k["label"])
+    if timed:
+        return f"shoots {_shot(game, int(timed[1]))} at cycle {timed[2]}, whatever it sees"
+    react = re.fullmatch(r"reactive\[(\d+)/(\d+),fallback (\d+)(,patient)?\]", k["label"])
+    if react:
+        return ("waits until the keeper moves off the centre, then shoots to the other side "
+                f"({_shot(game, int(react[1]))} or {_shot(game, int(react[2]))}); a keeper "
+                f"that stands gets {_shot(game, int(react[3]))} at the last cycle")
     if "against_support" not in k:
         return k["label"]
-    moves = [f"against `{''.join(map(str, seq))}` it shoots at cycle {c} "
-             f"({_shot(game, j)})" for seq, (c, j) in zip(game["keepers"], k["against_support"],
-                                                         strict=True)]
+    moves = [f"against `{''.join(map(str, seq))}` it shoots at cycle {c} ({_shot(game, j)})"
+             for seq, w, (c, j) in zip(game["keepers"], game["x"], k["against_support"],
+                                       strict=True) if w > 1e-3]
     return f"{k['label']}: " + "; ".join(moves)
 
 

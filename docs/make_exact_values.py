@@ -6,6 +6,7 @@ induction over the keeper's run-up), judged on fresh trials.
 
     python docs/make_exact_values.py                       # both scenarios (~30 min, 2 cores)
     python docs/make_exact_values.py --scenario watching   # one, merged into the JSON
+    python docs/make_exact_values.py --kicker-reply        # + watching's blind-shot comparison
     python docs/make_exact_values.py --page-only           # the page from the JSON as it is
 """
 
@@ -24,7 +25,7 @@ from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.equilibrium.exact_game import ExactGame
 from penaltyzoo.league.equilibrium.exact_solution import Solution, solve_exact
 from penaltyzoo.league.equilibrium.exact_watching import WatchingGame
-from penaltyzoo.league.equilibrium.watching_kicker import prefix_codes, shot_cycles
+from penaltyzoo.league.equilibrium.watching_kicker import shot_of, watching_kicker_response
 from penaltyzoo.league.equilibrium.watching_kickers import PrefixPolicy
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -53,12 +54,7 @@ def _kicker_record(game: ExactGame, kicker: object, keepers: list) -> dict:
         return {"label": f"shot {a.angle:+.1f} deg, power {a.power:g}", "cycle": game.run_up}
     out: dict = {"label": getattr(kicker, "label", str(kicker))}
     if isinstance(kicker, PrefixPolicy):
-        S = np.asarray(keepers, np.int64)
-        cycles = shot_cycles(kicker, S)
-        codes = [int(prefix_codes(S[k:k + 1], c, kicker.n_actions)[0])
-                 for k, c in enumerate(cycles)]
-        out["against_support"] = [[int(c), int(kicker.actions[c][code])]
-                                  for c, code in zip(cycles, codes, strict=True)]
+        out["against_support"] = [list(shot_of(kicker, np.asarray(s))) for s in keepers]
     return out
 
 
@@ -75,6 +71,20 @@ def record(game: ExactGame, sol: Solution, wall: float) -> dict:
         "run_up_cycles": game.run_up, "wall_seconds": wall}
 
 
+def kicker_reply(game: WatchingGame, entry: dict, trials: int, seed: int) -> dict:
+    """The watching kicker's backward induction against the equilibrium keeper, beside the
+    best blind timed shot (the kicker that sees only its own observation), both fresh."""
+    r = watching_kicker_response(game, entry["keepers"], entry["x"], fresh=trials,
+                                 seed=seed + 31)
+    shot, cycle = r.timed
+
+    def of(m) -> dict:
+        return {"trials": m.trials, "goals": m.goals, "interval": list(m.interval)}
+
+    return {"tree": of(r.tree), "blind": {**of(r.blind), "shot": shot, "cycle": cycle},
+            "shot_cycles": [int(c) for c in r.shot_cycles]}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scenario", choices=("contested", "watching"), action="append")
@@ -83,17 +93,27 @@ def main() -> None:
     p.add_argument("--judge-trials", type=int, default=20_000, help="fresh trials of each "
                    "figure of the final judgement (default 20000: intervals within +-1 point)")
     p.add_argument("--cell-trials", type=int, default=1000)
+    p.add_argument("--screen-start", type=int, default=16, help="replicates of each run-up "
+                   "in the keeper's first screening round (default 16)")
     p.add_argument("--iterations", type=int, default=8)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--page-only", action="store_true")
+    p.add_argument("--kicker-reply", action="store_true", help="only add, to the watching "
+                   "game already measured, the kicker's reply beside the best blind shot")
     args = p.parse_args()
     data = json.loads(JSON.read_text()) if JSON.is_file() else {"games": {}}
+    if args.kicker_reply:
+        entry = data["games"]["watching"]
+        entry["kicker_reply"] = kicker_reply(WatchingGame(scenario_env("watching")), entry,
+                                             args.judge_trials, args.seed)
+        atomic_write_json(JSON, data)
+        args.page_only = True
     for scenario in ([] if args.page_only else args.scenario or ["contested", "watching"]):
         game, keepers, kickers = _start(scenario)
         wall = time.perf_counter()
         sol = solve_exact(game, keepers, kickers, iterations=args.iterations,
                           cell_trials=args.cell_trials, fresh=args.fresh, seed=args.seed,
-                          judge_trials=args.judge_trials)
+                          judge_trials=args.judge_trials, start=args.screen_start)
         # read again: another run of this command may have written another scenario since
         data = json.loads(JSON.read_text()) if JSON.is_file() else {"games": {}}
         data["games"][scenario] = record(game, sol, time.perf_counter() - wall)

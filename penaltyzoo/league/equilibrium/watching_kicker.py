@@ -161,11 +161,16 @@ def watching_kicker_response(game: WatchingGame, sequences: np.ndarray, weights:
 
 def shot_cycles(policy: PrefixPolicy, S: np.ndarray) -> np.ndarray:
     """The cycle at which ``policy`` shoots against each row of ``S`` (noise aside)."""
-    out = np.full(len(S), len(policy.actions) - 1, np.int64)
-    for k in range(len(S)):
-        for t in range(len(policy.actions)):
-            code = int(prefix_codes(S[k:k + 1], t, policy.n_actions)[0])
-            if policy.actions[t].get(code, policy.wait) != policy.wait:
-                out[k] = t
-                break
-    return out
+    return np.asarray([shot_of(policy, row)[0] for row in np.atleast_2d(S)], np.int64)
+
+
+def shot_of(policy: PrefixPolicy, row: np.ndarray) -> tuple[int, int]:
+    """``(cycle, shot)``: when and where ``policy`` shoots against the run-up ``row`` (its
+    answer off the tree it knows included)."""
+    state = np.zeros((8, 1))
+    for t in range(len(policy.actions)):
+        code = prefix_codes(np.asarray(row, np.int64)[None], t, policy.n_actions)
+        action = int(policy(state, t, code)[0])
+        if action != policy.wait:
+            return t, action
+    raise ValueError("the policy waited at its last cycle")
