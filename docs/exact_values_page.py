@@ -80,6 +80,10 @@ def game_section(name: str, game: dict) -> list[str]:
              f"game's own value is {100 * game['restricted_value']:.1f}% after "
              f"{len(game['history'])} double-oracle iterations "
              f"({game['wall_seconds'] / 60:.0f} min).", "",
+             *([f"The double oracle has **not converged**: NashConv's interval is above 1 "
+                f"point, so the game's value is only bracketed, between {low:.1f}% (what the "
+                f"keeper's mixture guarantees) and {up:.1f}% (what the kicker's concedes).", ""]
+               if g["nash_conv"][1] > 0.01 else []),
              "- " + _gain_line("NashConv", g["nash_conv"]),
              "- " + _gain_line("the keeper's gain from deviating", g["keeper_gain"]),
              "- " + _gain_line("the kicker's gain from deviating", g["kicker_gain"]), ""]
