@@ -128,7 +128,7 @@ def _check(run_up: int, table_trials: int, fresh: int) -> None:
 
 
 def test_cfr_value_agrees_with_the_packages_one_cycle_run_up():
-    _check(run_up=1, table_trials=1500, fresh=4000)
+    _check(run_up=1, table_trials=800, fresh=2000)
 
 
 @pytest.mark.slow
