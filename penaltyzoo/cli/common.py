@@ -34,10 +34,11 @@ def add_folder_arguments(p: argparse.ArgumentParser) -> None:
     """``--configs DIR`` and ``--results DIR`` (also ``--out``), by default the clone's."""
     configs, results = clone_folder("configs"), clone_folder("results")
     p.add_argument("--configs", type=Path, default=configs, metavar="DIR",
-                   help=f"the folder of the study's config TOMLs (default: {configs})")
+                   help="the folder of the study's config TOMLs (default: the clone's configs/, "
+                        "or ./configs outside a clone)")
     p.add_argument("--results", "--out", dest="results", type=Path, default=results,
-                   metavar="DIR", help=f"the folder the report is written to (default: "
-                   f"{results})")
+                   metavar="DIR", help="the folder the report is written to (default: the "
+                   "clone's results/, or ./results outside a clone)")
 
 
 BACKENDS = ("serial", "local", "ray")
