@@ -11,7 +11,14 @@ and the bytes each scheme wrote per checkpoint there.  Target: the incremental c
 cost per 1000 trials flat from 2k to 20k (its 20k / 2k ratio near 1), where the whole-replay
 scheme's grows with the replay.
 
+Then a league's folder (``--league-config``, default ``configs/league-small.toml``, cut to
+``--generations``), with its DQN learner's replay as segments and, in the same run, whole in
+every checkpoint (:mod:`league_checkpoint_sizes`): the folder's size after each generation, its
+slope over the generations against the new data per generation (target: no larger), its peak
+while a generation commits and the bytes each generation wrote.
+
     python benchmarks/checkpoint_cost.py --trials 20000
+    python benchmarks/checkpoint_cost.py --part league --generations 8
 """
 
 from __future__ import annotations
@@ -21,6 +28,8 @@ import json
 import tempfile
 import time
 from pathlib import Path
+
+from league_checkpoint_sizes import both_schemes, report
 
 from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
@@ -93,14 +102,42 @@ def window(rows: list[dict], point: int, every: int) -> dict:
             "replay": inside[-1]["replay"]}
 
 
+def league_part(args: argparse.Namespace) -> dict:
+    """The league's folder, both schemes (:mod:`league_checkpoint_sizes`)."""
+    overrides = {} if args.league_trials is None else {"trials_per_match": args.league_trials}
+    results = both_schemes(args.league_config, args.generations, overrides)
+    lines, figures = report(results)
+    seg = figures["segments"]
+    verdict = "PASS" if seg["slope"] <= figures["new_data"] else "MISS"
+    print(f"{args.league_config.name}, {args.generations} generations: the league's folder")
+    print("\n".join(lines))
+    print(f"segments: slope {seg['slope'] / 1e6:.3f} <= new data {figures['new_data'] / 1e6:.3f} "
+          f"MB/generation: {verdict}; peak {seg['peak'] / 1e6:.2f} MB (whole replay: "
+          f"{figures['whole']['peak'] / 1e6:.2f}); last generation wrote "
+          f"{seg['rows'][-1]['written'] / 1e6:.2f} MB (whole replay: "
+          f"{figures['whole']['rows'][-1]['written'] / 1e6:.2f})")
+    return figures
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--part", choices=("all", "training", "league"), default="all")
     parser.add_argument("--config", type=Path, default=ROOT / "configs" / "thesis-shaped.toml")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--trials", type=int, default=20000)
     parser.add_argument("--every", type=int, default=None,
                         help="trials between checkpoints (default: the config's)")
+    parser.add_argument("--league-config", type=Path,
+                        default=ROOT / "configs" / "league-small.toml")
+    parser.add_argument("--generations", type=int, default=8)
+    parser.add_argument("--league-trials", type=int, default=None,
+                        help="trials per training match (default: the league config's)")
     args = parser.parse_args()
+    if args.part != "training":
+        league = league_part(args)
+        if args.part == "league":
+            print(json.dumps({"league": league}))
+            return
     every = args.every or load_config(args.config).run.checkpoint_every
     with tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-bench-") as tmp:
         rows = measure(args.config, args.seed, args.trials, every, Path(tmp))

@@ -71,7 +71,8 @@ class LeagueMixture(BaseAgent):
             member = make_agent(entry.spec, context.role, **entry.args)
             member.setup(replace(context, seed=seed))
             if entry.checkpoint is not None:
-                load_bytes(member, self.league.checkpoint_bytes(entry), entry.checkpoint.name)
+                load_bytes(member, self.league.checkpoint_bytes(entry), entry.checkpoint.name,
+                           self.league.side_files(entry))
             member.train(False)
             reseed(member, derive_seed(seed, "frozen", i))
             self.members.append(member)

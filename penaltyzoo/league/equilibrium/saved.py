@@ -19,6 +19,7 @@ from penaltyzoo.league.run.folder_trust import (
     read_league_config,
     read_league_state,
     read_trusted_checkpoint,
+    read_trusted_files,
     trusted_checkpoint,
 )
 from penaltyzoo.league.run.league_state import LeagueState
@@ -88,6 +89,14 @@ class SavedLeague:
         if entry.checkpoint is None:
             raise ValueError(f"entry {entry.name} has no checkpoint (it is built fresh)")
         return read_trusted_checkpoint(self.dir, self.state.checksums, entry.checkpoint.name)
+
+    def side_files(self, entry: MixedEntry) -> dict[str, bytes]:
+        """The side files ``entry``'s checkpoint needs (replay segments, if it is a learner's
+        whole checkpoint), each checked as :meth:`checkpoint_bytes` checks the checkpoint."""
+        if entry.checkpoint is None:
+            return {}
+        return read_trusted_files(self.dir, self.state.checksums, self.state.checkpoint_files,
+                                  entry.checkpoint.name)
 
     def main_learner(self, population: str) -> Member | None:
         """The population's first main learner in the pool (the one the headline reports)."""

@@ -45,6 +45,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from penaltyzoo.league.run.checkpoint_store import CheckpointStore
 from penaltyzoo.league.run.config import LeagueConfig, load_league_config
 from penaltyzoo.league.run.curves import league_board
 from penaltyzoo.league.run.folder_trust import check_league_state
@@ -55,7 +56,7 @@ from penaltyzoo.league.run.metrics import summarise
 from penaltyzoo.league.run.progress import league_bar, show_progress
 from penaltyzoo.league.run.refinement import MAX_CLOSING_ROUNDS, refinement_pairs
 from penaltyzoo.league.run.results import Results, take_snapshots
-from penaltyzoo.league.run.state import CheckpointStore, initial_state, read_state
+from penaltyzoo.league.run.state import initial_state, read_state
 from penaltyzoo.league.run.state_schema import LeagueStateSchema, Stage
 from penaltyzoo.league.workers.backends import Backend, make_backend
 from penaltyzoo.league.workers.tasks import AgentPayload, Task, run_task
@@ -179,6 +180,10 @@ class League:
         self.state: LeagueState = read_state(data, self.cfg)
         state = self.state
         self.store.sums.update(state.checksums)      # checked on every load
+        self.store.side.update(state.checkpoint_files)
+        if self.folder.resumed:         # every file the state names, checked before any trial
+            for name in sorted(self.store.needed(state.checkpoints())):
+                self.store.read(name)
         if state.stage == "done" and self.folder.has_summary():
             return self.folder.read_summary()
         self._t0 = time.perf_counter()
@@ -235,6 +240,7 @@ class League:
         t0 = time.perf_counter()
         self.state.wall_seconds += self._lap()
         self.state.checksums = self.store.checksums(self.state.checkpoints())
+        self.state.checkpoint_files = self.store.side_files(self.state.checkpoints())
         self.folder.write_state(self.state.to_dict())
         self.store.prune(self.state.checkpoints())
         self._time(commit=time.perf_counter() - t0)

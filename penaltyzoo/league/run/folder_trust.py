@@ -12,7 +12,9 @@ that anyone could have edited.  Before anything in it is used:
   between entries the state names;
 * every checkpoint the state names has a SHA-256 in ``checksums`` (a missing one is an error),
   lies in the folder's own ``checkpoints/`` (a real folder, not a symlink; the file a regular
-  file, not a symlink) and matches that SHA-256 when it is read.
+  file, not a symlink) and matches that SHA-256 when it is read;
+* so does every side file a checkpoint needs (``checkpoint_files``: a DQN learner's replay
+  segments), for a checkpoint the state names: one that is missing or damaged is named.
 
 Every failure is one ``ValueError`` line naming the file and the field.
 """
@@ -37,7 +39,8 @@ from penaltyzoo.league.run.state_schema import LeagueStateSchema
 from penaltyzoo.play.agent import agent_registry, registered_names
 
 __all__ = ["check_league_state", "read_league_config", "read_league_state",
-           "read_trusted_checkpoint", "read_trusted_state", "trusted_checkpoint"]
+           "read_trusted_checkpoint", "read_trusted_files", "read_trusted_state",
+           "trusted_checkpoint"]
 
 MAX_COUNT = 2**53           # a count beyond it is not one
 
@@ -109,6 +112,20 @@ def _check_state(state: Mapping[str, Any], path: str | Path) -> None:
         if name is not None and name not in sums:
             raise ValueError(f"{path}: {field}: checkpoint {name!r} has no SHA-256 in "
                              "checksums, so it cannot be verified")
+    _check_side_files(state.get("checkpoint_files", {}), {n for _, n in named}, sums, path)
+
+
+def _check_side_files(side: Mapping[str, list[str]], named: set[str | None],
+                      sums: Mapping[str, str], path: str | Path) -> None:
+    """Side files only of checkpoints the state names, each with a SHA-256."""
+    for name, files in side.items():
+        if name not in named:
+            raise ValueError(f"{path}: checkpoint_files.{name}: not a checkpoint the state "
+                             "names")
+        for file in files:
+            if file not in sums:
+                raise ValueError(f"{path}: checkpoint_files.{name}: side file {file!r} has "
+                                 "no SHA-256 in checksums, so it cannot be verified")
 
 
 def _check_spec(spec: str, population: str, where: str) -> None:
@@ -178,6 +195,21 @@ def read_trusted_checkpoint(run_dir: str | Path, checksums: Mapping[str, str], n
         raise ValueError(f"checkpoint {path} is damaged: its SHA-256 is not the one {source} "
                          "recorded for it")
     return data
+
+
+def read_trusted_files(run_dir: str | Path, checksums: Mapping[str, str],
+                       side: Mapping[str, list[str]], name: str) -> dict[str, bytes]:
+    """The side files checkpoint ``name`` needs (``side``: state.json's ``checkpoint_files``),
+    by name, each read as :func:`read_trusted_checkpoint` reads a checkpoint: confined to
+    ``checkpoints/`` and checked against its SHA-256; one that is missing or damaged is named,
+    with the checkpoint that needs it."""
+    files = {}
+    for file in side.get(name, []):
+        try:
+            files[file] = read_trusted_checkpoint(run_dir, checksums, file)
+        except ValueError as err:
+            raise ValueError(f"{err} (a side file checkpoint {name!r} needs)") from None
+    return files
 
 
 def _read_regular(path: Path) -> bytes:

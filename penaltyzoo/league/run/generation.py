@@ -15,16 +15,21 @@ from typing import Any
 import numpy as np
 
 from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.league.run.checkpoint_store import CheckpointStore
 from penaltyzoo.league.run.config import LeagueConfig
 from penaltyzoo.league.run.entries import Entry, Learner, other
 from penaltyzoo.league.run.league_state import LeagueState
 from penaltyzoo.league.run.matchmaking import Pick
 from penaltyzoo.league.run.meta_strategy import meta_picks, nash_of_pool
-from penaltyzoo.league.run.state import CheckpointStore
 from penaltyzoo.league.workers.tasks import AgentPayload, MatchPlan, Task
 
 # match index -> the rated (keeper, kicker) of the match
 MatchIds = dict[int, tuple[str, str]]
+
+
+def next_checkpoint(learner: Learner) -> str:
+    """The file of the version a learner's task makes (:meth:`Results.learned` writes it)."""
+    return f"{learner.name}@v{learner.version + 1}.ckpt"
 
 
 class Planner:
@@ -44,10 +49,10 @@ class Planner:
             m = self.cfg.member(who.name)
             return AgentPayload(who.label + ("+" if learning else ""), m.spec, dict(m.args),
                                 self.store.read(who.checkpoint), who.setup_seed, who.name,
-                                who.checkpoint)
+                                who.checkpoint, self.store.read_files(who.checkpoint))
         return AgentPayload(who.name, who.spec, dict(who.args),
                             self.store.read(who.checkpoint), 0, who.source,
-                            who.checkpoint or "")
+                            who.checkpoint or "", self.store.read_files(who.checkpoint))
 
     def candidates(self, learner: Learner, state: LeagueState) -> tuple[list[str], list[str]]:
         """(learners to self-play, pool entries) the matchmaker may draw for ``learner``."""
@@ -98,7 +103,8 @@ class Planner:
                 ids[index] = pair if learner.population == "keeper" else pair[::-1]
                 index += 1
             tasks.append(Task(f"g{g:04d}/{learner.name}", self.env_kwargs, learner.population,
-                              self.payload(learner, learning=True), True, tuple(plans)))
+                              self.payload(learner, learning=True), True, tuple(plans),
+                              next_checkpoint(learner)))
         tasks += self.evaluations(state, f"g{g:04d}", index, ids)
         return tasks, ids
 

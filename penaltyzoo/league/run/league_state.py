@@ -45,6 +45,8 @@ class LeagueState:
     # psro learners: [{"generation": g, "mixture": {entry: weight}}, ...]
     training_mixtures: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     closing_rounds: int = 0
+    # checkpoint -> the side files it needs beside it (a DQN learner's replay segments)
+    checkpoint_files: dict[str, list[str]] = field(default_factory=dict)
     extra: dict[str, Any] = field(default_factory=dict)   # keys a later version added: kept
 
     @classmethod
@@ -62,7 +64,9 @@ class LeagueState:
                    [Learner(**x) for x in data["learners"]], Ratings.from_state(data["ratings"]),
                    win_rates, data["payoff"], data["pending"], data["learner_stats"],
                    s.wall_seconds, s.interruptions, dict(s.checksums),
-                   data.get("training_mixtures", {}), s.closing_rounds, dict(s.model_extra or {}))
+                   data.get("training_mixtures", {}), s.closing_rounds,
+                   {k: list(v) for k, v in s.checkpoint_files.items()},
+                   dict(s.model_extra or {}))
 
     def to_dict(self) -> dict[str, Any]:
         """The state.json dict, in the order of keys the league has always written."""
@@ -80,9 +84,11 @@ class LeagueState:
             d["training_mixtures"] = self.training_mixtures
         if self.closing_rounds:
             d["closing_rounds"] = self.closing_rounds
+        if self.checkpoint_files:
+            d["checkpoint_files"] = self.checkpoint_files
         return {**d, **self.extra}
 
     def checkpoints(self) -> set[str | None]:
-        """Every checkpoint the league still needs."""
+        """Every checkpoint the league still needs (their side files: ``checkpoint_files``)."""
         return ({e.checkpoint for e in self.entries} | {x.checkpoint for x in self.learners}
                 | {x.initial for x in self.learners})

@@ -8,12 +8,12 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from penaltyzoo.core.outcomes import keeper_won
+from penaltyzoo.league.run.checkpoint_store import CheckpointStore
 from penaltyzoo.league.run.config import LeagueConfig
 from penaltyzoo.league.run.entries import Learner, pending_pairs, snapshot_entry
-from penaltyzoo.league.run.generation import MatchIds
+from penaltyzoo.league.run.generation import MatchIds, next_checkpoint
 from penaltyzoo.league.run.league_state import LeagueState
 from penaltyzoo.league.run.refinement import with_refinement
-from penaltyzoo.league.run.state import CheckpointStore
 from penaltyzoo.league.workers.tasks import Task, TaskResult
 from penaltyzoo.play.match import full_record
 from penaltyzoo.play.records import RecordWriter
@@ -68,8 +68,10 @@ class Results:
         [trials won, trials] over the generation."""
         share = [sum(sum(wins(learner.population, mr.rows)) for mr in result.matches),
                  sum(len(mr.rows) for mr in result.matches)]
+        name = next_checkpoint(learner)     # the task saved its checkpoint under this name
         learner.version += 1
-        learner.checkpoint = self.store.write(f"{learner.label}.ckpt", result.checkpoint)
+        learner.checkpoint = self.store.write(name, result.checkpoint, result.side,
+                                              result.files)
         self.store.note_weights(learner.checkpoint, result.frozen)
         self.state.learner_stats[learner.name] = result.stats
         return share

@@ -1,6 +1,7 @@
-"""A league's state on disk: the checkpoints it names (:class:`CheckpointStore`), the league it
-starts as (:func:`initial_state`), and its state.json read back with the config's PFSP windows
-(:func:`read_state`); the state itself is :class:`penaltyzoo.league.run.league_state.LeagueState`.
+"""A league's state: the league it starts as (:func:`initial_state`), and its state.json read
+back with the config's PFSP windows (:func:`read_state`).  Its checkpoints are kept by
+:class:`penaltyzoo.league.run.checkpoint_store.CheckpointStore`; the state itself is
+:class:`penaltyzoo.league.run.league_state.LeagueState`.
 """
 
 from __future__ import annotations
@@ -9,10 +10,10 @@ import json
 from pathlib import Path
 from typing import Any
 
-from penaltyzoo.core.files import atomic_write_bytes, sha256_bytes
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.game.game_value import kicker_payloads
+from penaltyzoo.league.run.checkpoint_store import CheckpointStore
 from penaltyzoo.league.run.config import LeagueConfig, Member, load_league_config
 from penaltyzoo.league.run.entries import (
     POPULATIONS,
@@ -26,71 +27,6 @@ from penaltyzoo.league.run.matchmaking import WinRates
 from penaltyzoo.league.run.ratings import Ratings
 from penaltyzoo.league.workers.tasks import checkpoint_bytes, frozen_bytes
 from penaltyzoo.play.agent import build_agent
-from penaltyzoo.train.run_folder import RunExists, RunFolder
-
-
-class CheckpointStore:
-    """The league's checkpoints, as bytes, in its folder's checkpoints/, cached: a generation
-    hands the same snapshot to many tasks."""
-
-    def __init__(self, folder: RunFolder) -> None:
-        self.folder = folder
-        self._cache: dict[str, bytes] = {}
-        self.sums: dict[str, str] = {}    # SHA-256 of each, as state.json records them
-        # learner checkpoints written in this generation -> their weights alone (a snapshot's)
-        self._weights: dict[str, bytes] = {}
-
-    def write(self, name: str, data: bytes) -> str:
-        atomic_write_bytes(self.folder.checkpoint(name), data)
-        self._cache[name] = data
-        self.sums[name] = sha256_bytes(data)
-        return name
-
-    def note_weights(self, name: str, weights: bytes | None) -> None:
-        """``weights``: learner checkpoint ``name``'s weights alone, for a snapshot of it."""
-        if weights is not None:
-            self._weights[name] = weights
-
-    def snapshot(self, name: str, label: str) -> str:
-        """The file a frozen snapshot ``label`` of learner checkpoint ``name`` plays from: its
-        weights alone (``<label>-weights.ckpt``) where the learner gave them this generation,
-        else the checkpoint itself."""
-        weights = self._weights.get(name)
-        return name if weights is None else self.write(f"{label}-weights.ckpt", weights)
-
-    def end_generation(self) -> None:
-        """Forget the weights noted: a snapshot is taken in the generation that made them (so
-        a resumed league, which plays that generation again, takes the same ones)."""
-        self._weights.clear()
-
-    def read(self, name: str | None) -> bytes | None:
-        """A checkpoint's bytes, checked against the SHA-256 the state recorded for it."""
-        if name is None:
-            return None
-        if name not in self._cache:
-            path = self.folder.checkpoint(name)
-            data = path.read_bytes()
-            want = self.sums.get(name)
-            if want is None:
-                raise RunExists(f"{self.folder.state_path} records no SHA-256 for checkpoint "
-                                f"{path}, so it cannot be verified; the league cannot be "
-                                "resumed from it: choose another --out")
-            if sha256_bytes(data) != want:
-                raise RunExists(f"checkpoint {path} is damaged: its SHA-256 is not the one "
-                                f"{self.folder.state_path.name} recorded when it was written; "
-                                "the league cannot be resumed from it: choose another --out")
-            self._cache[name] = data
-        return self._cache[name]
-
-    def checksums(self, names: set[str | None]) -> dict[str, str]:
-        """The SHA-256 of the checkpoints ``names``, for state.json."""
-        return {n: self.sums[n] for n in sorted(n for n in names if n) if n in self.sums}
-
-    def prune(self, keep: set[str | None]) -> None:
-        """Delete the checkpoints nothing refers to any more."""
-        for name in self.folder.prune_checkpoints(keep):
-            self._cache.pop(name, None)
-            self.sums.pop(name, None)
 
 
 def read_state(data: dict[str, Any], cfg: LeagueConfig) -> LeagueState:

@@ -65,3 +65,5 @@ class LeagueStateSchema(StateModel):
     # psro learners: the mixture each trained against, by generation (written once there is one)
     training_mixtures: dict[str, list[dict[str, Any]]] = {}
     closing_rounds: int = Field(0, ge=0)     # written from the first closing round on
+    # checkpoint -> its side files (replay segments), written once a checkpoint has any
+    checkpoint_files: dict[CheckpointName, list[CheckpointName]] = {}

@@ -9,16 +9,23 @@ from the seeds in the task, so running a task again (on another worker, another 
 worker died) gives the same result.  That is what makes a league deterministic.
 
 Checkpoints travel as bytes, not paths, so a worker on another machine (Ray) needs no shared
-file system.  A failure inside a task (a plug-in that raises, a checkpoint that does not load)
+file system.  A checkpoint may have side files (the DQN keeper's replay segments): they travel
+with it (``AgentPayload.files``), and a learning task saves its agent incrementally
+(:func:`penaltyzoo.train.agent_checkpoint.save_agent`) as ``Task.save_as`` into the folder it
+loaded it from, so it hands back only the side files it wrote (``TaskResult.files``, each with
+its SHA-256 in ``TaskResult.side``): a learner's checkpoint costs what it learned, not all it
+holds.  A failure inside a task (a plug-in that raises, a checkpoint that does not load)
 is raised as a :class:`TaskError` that names the task, the player at fault (its spec and league
 member), the match and the trial, and the league's own name of the checkpoint.
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
 import tempfile
 import traceback
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,6 +37,7 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import Agent, build_agent
 from penaltyzoo.play.match import Match
+from penaltyzoo.train.agent_checkpoint import save_agent
 
 
 @dataclass(frozen=True)
@@ -43,6 +51,7 @@ class AgentPayload:
     setup_seed: int = 0
     member: str = ""               # the league member it comes from (for errors)
     checkpoint_name: str = ""      # the league's file of ``checkpoint`` (for errors)
+    files: Mapping[str, bytes] = field(default_factory=dict)    # its side files, by name
 
     def describe(self, role: str) -> str:
         member = f", league member {self.member!r}" if self.member else ""
@@ -65,6 +74,7 @@ class Task:
     agent: AgentPayload
     learn: bool
     matches: tuple[MatchPlan, ...]
+    save_as: str = ""          # a learning task's name for its agent's new checkpoint
 
     def describe(self) -> str:
         """The task and its players, for errors."""
@@ -92,6 +102,8 @@ class TaskResult:
     checkpoint: bytes | None = None
     stats: dict[str, Any] = field(default_factory=dict)
     frozen: bytes | None = None     # the learner's weights only, for a snapshot (or None)
+    side: dict[str, str] = field(default_factory=dict)      # every side file it needs: SHA-256
+    files: dict[str, bytes] = field(default_factory=dict)   # those of them this task wrote
 
 
 def checkpoint_bytes(agent: Agent) -> bytes:
@@ -115,19 +127,48 @@ def frozen_bytes(agent: Agent) -> bytes | None:
         return path.read_bytes()
 
 
-def load_bytes(agent: Agent, data: bytes, name: str = "") -> None:
-    """``agent.load`` from memory; an error names the checkpoint ``name`` (the league's
-    file), not the temporary copy."""
-    with tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-") as tmp:
-        path = Path(tmp) / (name or "agent.ckpt")
+def load_bytes(agent: Agent, data: bytes, name: str = "",
+               files: Mapping[str, bytes] | None = None, folder: Path | None = None) -> None:
+    """``agent.load`` from memory, its side ``files`` beside it; an error names the checkpoint
+    ``name`` (the league's file), not the temporary copy.  In ``folder`` if given (it stays:
+    a learner saves incrementally into it), else in a temporary folder."""
+    with contextlib.ExitStack() as stack:
+        if folder is None:
+            folder = Path(stack.enter_context(
+                tempfile.TemporaryDirectory(prefix="penaltyzoo-ckpt-")))
+        path = folder / (name or "agent.ckpt")
+        for side, content in (files or {}).items():
+            (folder / side).write_bytes(content)
         path.write_bytes(data)
         try:
             agent.load(path)
         except Exception as err:
             if not name:
                 raise
-            text = str(err).replace(str(path), f"checkpoints/{name}")
+            text = str(err).replace(str(path), f"checkpoints/{name}").replace(
+                f"{folder}{os.sep}", "checkpoints/")
             raise type(err)(text) if _plain(err) else ValueError(text) from None
+
+
+@contextlib.contextmanager
+def learner_folder(task: Task) -> Iterator[Path | None]:
+    """Where a learning task loads and saves its agent: a temporary folder for its life."""
+    if not task.learn:
+        yield None
+        return
+    with tempfile.TemporaryDirectory(prefix="penaltyzoo-learner-") as tmp:
+        yield Path(tmp)
+
+
+def saved_learner(agent: Agent, task: Task, folder: Path) -> dict[str, Any]:
+    """A learning task's agent saved as ``task.save_as`` in ``folder`` (incrementally where it
+    can): the checkpoint's bytes, every side file it needs (name -> SHA-256), and the bytes of
+    the side files new since it was loaded (the ones it came with the league already has)."""
+    name = task.save_as or "agent.ckpt"
+    side = save_agent(agent, folder / name)
+    old = task.agent.files
+    new = {n: (folder / n).read_bytes() for n in sorted(side) if n not in old}
+    return {"checkpoint": (folder / name).read_bytes(), "side": side, "files": new}
 
 
 def _plain(err: Exception) -> bool:
@@ -149,16 +190,17 @@ def reseed(agent: Agent, seed: int) -> None:
 
 
 def build(payload: AgentPayload, role: str, env: raw_env, frozen: bool,
-          seed: int | None = None) -> Agent:
+          seed: int | None = None, folder: Path | None = None) -> Agent:
     """The agent a payload describes, set up against ``env``, its checkpoint loaded; a frozen
     agent is put in evaluation mode and, with ``seed``, reseeded.  A frozen agent without a
     checkpoint (a scripted entry) is set up with ``seed`` itself, so generators it keeps inside
-    (a mixture kicker's members) are fresh for every match too."""
+    (a mixture kicker's members) are fresh for every match too.  ``folder``: where to load
+    the checkpoint (a learner's, kept for its incremental save; else a temporary one)."""
     setup_seed = seed if frozen and seed is not None and payload.checkpoint is None else (
         payload.setup_seed)
     agent = build_agent(payload.spec, role, env, setup_seed, **dict(payload.args))
     if payload.checkpoint is not None:
-        load_bytes(agent, payload.checkpoint, payload.checkpoint_name)
+        load_bytes(agent, payload.checkpoint, payload.checkpoint_name, payload.files, folder)
     agent.train(not frozen)
     if frozen and seed is not None:
         reseed(agent, seed)
@@ -203,16 +245,17 @@ def run_task(task: Task) -> TaskResult:
     """Play the task's matches in order; the worker's entry point."""
     where = _Where(task)
     try:
-        return _play_task(task, where)
+        with learner_folder(task) as folder:
+            return _play_task(task, where, folder)
     except Exception as err:
         raise where.error(err) from err
 
 
-def _play_task(task: Task, where: _Where) -> TaskResult:
+def _play_task(task: Task, where: _Where, folder: Path | None) -> TaskResult:
     env = raw_env(**dict(task.env))
     other = "kicker" if task.role == "keeper" else "keeper"
     where.doing = f"building {task.agent.describe(task.role)}"
-    agent = build(task.agent, task.role, env, frozen=not task.learn)
+    agent = build(task.agent, task.role, env, frozen=not task.learn, folder=folder)
     where.player(agent, task.agent, task.role)
     kickers = [task.agent] if task.role == "kicker" else [m.opponent for m in task.matches]
     for payload in {p.label: p for p in kickers}.values():
@@ -242,7 +285,7 @@ def _play_task(task: Task, where: _Where) -> TaskResult:
     if task.learn and callable(getattr(agent, "stats", None)):
         stats = {k: v for k, v in agent.stats().items()
                  if v is None or isinstance(v, (int, float, str, bool))}
-    checkpoint = checkpoint_bytes(agent) if task.learn else None
+    saved = saved_learner(agent, task, folder) if folder is not None else {"checkpoint": None}
     frozen = frozen_bytes(agent) if task.learn else None
     env.close()
-    return TaskResult(task.task_id, results, checkpoint, stats, frozen)
+    return TaskResult(task.task_id, results, stats=stats, frozen=frozen, **saved)
