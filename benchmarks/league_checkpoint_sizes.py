@@ -57,7 +57,9 @@ def _generation_row(before: Files, after: Files, folder: Path) -> dict[str, int]
 def league_sizes(config: Path, generations: int, tmp: Path, overrides: dict[str, Any]
                  ) -> list[dict[str, int]]:
     """A league of ``generations`` generations; a row per generation (:func:`_generation_row`)."""
-    cfg = load_league_config(config, {"league": {"generations": generations, **overrides},
+    # no refinement rounds: the closing evaluations after the last generation are not measured
+    league = {"generations": generations, "refine_trials": 0, **overrides}
+    cfg = load_league_config(config, {"league": league,
                                       "run": {"summary_every": 1}})
     out, rows = tmp / "league", []
     seen = {"files": {}}
@@ -67,7 +69,10 @@ def league_sizes(config: Path, generations: int, tmp: Path, overrides: dict[str,
         rows.append(_generation_row(seen["files"], files, out))
         seen["files"] = files
 
-    League(cfg, out, progress=False, backend=SerialBackend(), echo=after_commit).run()
+    summary = League(cfg, out, progress=False, backend=SerialBackend(), echo=after_commit).run()
+    if summary.get("status") != "done" or len(rows) < generations:
+        raise RuntimeError(f"the league stopped after {len(rows)} of {generations} generations "
+                           f"({summary.get('status')}): a signal?")
     return rows[:generations]                  # the closing evaluations are not a generation
 
 

@@ -12,7 +12,13 @@ b. league: whole generations of a league config (default ``configs/league-small.
    by phase (``League.phase_seconds``): planning, the tasks on the backend (what parallelises),
    applying results and snapshots, and committing state.json and the summary (serial).
 
-Every figure is matches per second; the ratio is 2 workers over 1.  Both runs of (b) give the
+Every figure is matches per second; the ratio is 2 workers over 1.  On a loaded machine wall
+time says little, so (b) is also measured in CPU time (:mod:`league_task_times`): every task's
+CPU seconds in its worker, the coordinator's own (serial), the pickling of the payloads; the CPU
+efficiency (CPU seconds per match with 1 worker over with 2: below 1 where 2 workers do extra
+work), and, from the 1-worker run's task times, the speed-up 2 workers give on an idle machine
+(the tasks dealt out in order to the first free worker, as the pool does) with what bounds it
+(the biggest task of a generation, the serial coordinator).  Both runs of (b) give the
 same league (checked), as they must.  With ``--repeat N`` each figure is the median of N runs,
 the worker counts alternating (a shared machine's load and clock drift hit both alike).
 
@@ -31,6 +37,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from league_task_times import TimedBackend, biggest_tasks, task_profile
 
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
@@ -71,17 +79,44 @@ def eval_workload(backend, matches: int, trials: int) -> float:
 def league_workload(backend, config: Path, generations: int, out: Path
                     ) -> tuple[float, int, dict[str, float]]:
     """Matches per second of a league's generations; returns (rate, matches, wall seconds by
-    phase: planning, the tasks on the backend, applying results, committing state)."""
+    phase: planning, the tasks on the backend, applying results, committing state, and the
+    CPU profile of :func:`league_task_times.task_profile` under ``cpu``)."""
     cfg = load_league_config(config, {"league": {"generations": generations}})
-    start = time.perf_counter()
-    league = League(cfg, out, progress=False, backend=backend)
+    timed = TimedBackend(backend)
+    start, cpu0 = time.perf_counter(), time.process_time()
+    league = League(cfg, out, progress=False, backend=timed)
     league.run()
     elapsed = time.perf_counter() - start
+    coordinator = time.process_time() - cpu0 - timed.pickle_cpu
     df = read_records(out)
     matches = int(df.groupby(["phase", "match"]).ngroups)
     phases = dict(league.phase_seconds)
     phases["other"] = elapsed - sum(phases.values())
-    return matches / elapsed, matches, phases
+    profile = task_profile(timed.batches, coordinator)
+    profile.update(pickle_cpu=timed.pickle_cpu, matches=matches,
+                   biggest=biggest_tasks(timed.batches))
+    return matches / elapsed, matches, {**phases, "cpu": profile}
+
+
+def print_cpu(cpu_runs: dict[str, list[dict]]) -> dict[str, float]:
+    """The league's CPU figures (medians over the runs) and what bounds its speed-up."""
+    med = {w: {k: statistics.median(r[k] for r in rs) for k in
+               ("task_cpu", "coordinator_cpu", "pickle_cpu", "predicted_speedup",
+                "bound_speedup", "biggest_task_share", "payload_mb", "matches")}
+           for w, rs in cpu_runs.items()}
+    per = {w: (m["task_cpu"] + m["coordinator_cpu"]) / m["matches"] for w, m in med.items()}
+    one = med["1"]
+    out = {"cpu_per_match": per, "cpu_efficiency": per["1"] / per["2"], **one}
+    print(f"league CPU: tasks {one['task_cpu']:.2f} s, coordinator {one['coordinator_cpu']:.2f} s "
+          f"(serial), pickling the payloads {one['pickle_cpu']:.3f} s "
+          f"({one['payload_mb']:.1f} MB); CPU s per match 1 worker {per['1']:.4f}, 2 workers "
+          f"{per['2']:.4f}: efficiency {out['cpu_efficiency']:.2f}")
+    print(f"idle-machine 2-worker speed-up from the 1-worker task times: "
+          f"{one['predicted_speedup']:.2f} (perfect packing: {one['bound_speedup']:.2f}); the "
+          f"biggest task of each generation is {one['biggest_task_share']:.0%} of the task CPU; "
+          "biggest tasks: " + ", ".join(f"{t} {c:.2f} s" for t, c, _ in
+                                       cpu_runs["1"][0]["biggest"]))
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -96,6 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     runs: dict[str, dict[str, list[float]]] = {"evaluation": {"1": [], "2": []},
                                                "league": {"1": [], "2": []}}
     phase_runs: dict[str, list[dict[str, float]]] = {"1": [], "2": []}
+    cpu_runs: dict[str, list[dict]] = {"1": [], "2": []}
     same = True
     with tempfile.TemporaryDirectory(prefix="league-speed-") as tmp:
         for rep in range(args.repeat):
@@ -108,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
                     rate, matches, phases = league_workload(
                         backend, args.config, args.generations, out)
                     runs["league"][str(workers)].append(rate)
+                    cpu_runs[str(workers)].append(phases.pop("cpu"))
                     phase_runs[str(workers)].append(phases)
             a = read_records(Path(tmp) / f"r{rep}w1").drop(columns=["run"])
             b = read_records(Path(tmp) / f"r{rep}w2").drop(columns=["run"])
@@ -128,9 +165,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'generations':<12}{gens['1']:>12.2f}{gens['2']:>12.2f}{gens['1'] / gens['2']:>8.2f}"
           f"   (seconds of {' + '.join(GENERATION_PHASES)}: the generations without the "
           "league's closing summary and commits)")
+    cpu = print_cpu(cpu_runs)
     print(f"league: {matches} matches over {args.generations} generations of {args.config.name}; "
           f"median of {args.repeat} run(s); same records with 1 and 2 workers: {same}")
-    print(json.dumps({"results": results, "runs": runs, "phases": phases, "same_league": same,
+    print(json.dumps({"results": results, "runs": runs, "phases": phases, "cpu": cpu,
+                      "same_league": same,
                       "python": platform.python_version(), "machine": platform.machine(),
                       "argv": sys.argv[1:]}))
     return 0 if same else 1

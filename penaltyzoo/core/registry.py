@@ -30,12 +30,40 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.util
+import os
+import sys
 import warnings
 from collections.abc import Callable, Iterator, Mapping
 from importlib.metadata import EntryPoint, entry_points
 from typing import Generic, TypeVar
 
 T = TypeVar("T")
+
+# ``entry_points()`` reads every installed distribution's metadata (tens of ms, each call):
+# cached per group while sys.path and its folders are as they were (a ``pip install`` or a
+# plug-in's dist-info written into a folder changes the folder's mtime)
+_ENTRY_POINTS: dict[str, tuple[tuple[tuple[str, int], ...], dict[str, EntryPoint]]] = {}
+
+
+def _path_key() -> tuple[tuple[str, int], ...]:
+    key = []
+    for p in sys.path:
+        try:
+            key.append((p, os.stat(p or ".").st_mtime_ns))
+        except OSError:
+            key.append((p, -1))
+    return tuple(key)
+
+
+def group_entry_points(group: str) -> dict[str, EntryPoint]:
+    """The entry points of ``group`` by name, read again only when sys.path or one of its
+    folders changed."""
+    key = _path_key()
+    cached = _ENTRY_POINTS.get(group)
+    if cached is None or cached[0] != key:
+        cached = (key, {ep.name: ep for ep in entry_points(group=group)})
+        _ENTRY_POINTS[group] = cached
+    return cached[1]
 
 
 class Registry(Generic[T]):
@@ -70,7 +98,7 @@ class Registry(Generic[T]):
 
     # ------------------------------------------------------------------ reading
     def _entry_points(self) -> dict[str, EntryPoint]:
-        return {ep.name: ep for ep in entry_points(group=self.group)}
+        return group_entry_points(self.group)
 
     def names(self) -> list[str]:
         """Every name this registry answers to: the built-in ones in their order, then the

@@ -41,14 +41,19 @@ from penaltyzoo.play.records import read_records
 def _frames(payoff: Mapping[str, Mapping[str, Sequence[int]]], keepers: Sequence[str],
             kickers: Sequence[str]) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """(rate, n, saves) keepers x kickers from ``payoff[keeper][kicker] = [n, saves]``."""
-    n = pd.DataFrame(0, index=pd.Index(list(keepers), name="keeper"),
-                     columns=pd.Index(list(kickers), name="kicker"), dtype=np.int64)
-    saves = n.copy()
-    for k in keepers:
-        for c in kickers:
-            counts = payoff.get(k, {}).get(c)
-            if counts:
-                n.loc[k, c], saves.loc[k, c] = int(counts[0]), int(counts[1])
+    # filled as arrays, then framed once: a frame's cell-by-cell .loc costs ~1 ms a cell, and
+    # this runs at every commit of the coordinator (serial)
+    rows, cols = list(keepers), list(kickers)
+    counts = np.zeros((2, len(rows), len(cols)), dtype=np.int64)
+    for i, k in enumerate(rows):
+        row = payoff.get(k, {})
+        for j, c in enumerate(cols):
+            cell = row.get(c)
+            if cell:
+                counts[:, i, j] = int(cell[0]), int(cell[1])
+    index, columns = pd.Index(rows, name="keeper"), pd.Index(cols, name="kicker")
+    n = pd.DataFrame(counts[0], index=index, columns=columns)
+    saves = pd.DataFrame(counts[1], index=index, columns=columns)
     rate = (saves / n.where(n > 0)).astype(float)
     return rate, n, saves
 
