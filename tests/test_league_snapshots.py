@@ -27,12 +27,16 @@ def test_a_dqn_learners_snapshots_hold_its_weights_alone(tmp_path):
     assert [e["version"] for e in snapshots] == [0, 1, 2]
     full = out / "checkpoints" / learner["checkpoint"]
     assert "replay" in read_tree(full)
+    # the learner's whole checkpoint: the file and the replay segments it names
+    whole = full.stat().st_size + sum(
+        (out / "checkpoints" / f).stat().st_size
+        for f in state.get("checkpoint_files", {}).get(learner["checkpoint"], []))
     for e in snapshots:
         path = out / "checkpoints" / e["checkpoint"]
         assert e["checkpoint"] == f"{e['name']}-weights.ckpt"
         saved = read_tree(path)
         assert saved["content"] == "weights" and "replay" not in saved
-        assert path.stat().st_size < full.stat().st_size / 4
+        assert path.stat().st_size < whole / 4
         assert e["checkpoint"] in state["checksums"]
     # the bandit kicker cannot save its weights alone: its snapshots are its checkpoints
     assert all(not e["checkpoint"].endswith("-weights.ckpt")
