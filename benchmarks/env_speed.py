@@ -3,8 +3,7 @@
 a. bare:      the simulator's own pymunk ``Space`` stepped once per cycle, nothing else;
 b. minimal:   the least any use of pymunk needs per cycle: set the two kinematic bodies'
               velocities, step the space, read their two positions (with pymunk's ordinary
-              ``body.velocity = v``; the simulator calls that property's setter directly, which
-              skips pymunk's Python-level ``__setattr__``, ~0.35 us a set);
+              ``body.velocity = v``);
 c. simulator: ``Simulator.step`` (rcssserver motion, sweeps, referee), with a new shot and a
               reset whenever a trial ends;
 d. raw_env:   the AEC ``raw_env`` (kick, keeper cycles, dead steps, resets);
@@ -20,6 +19,16 @@ g. empty_pzoo: through penaltyzoo's faster subclass of it (the wrapper ``env()``
 The floors say what the API alone costs: (g) + (b) is the least any wrapped AEC env that steps
 pymunk once a cycle can cost, before a line of physics.
 
+Then two ratios, each measured in this run in CPU time (``time.process_time``), the median of
+``--repeat`` runs (at least 3), the loops taking turns:
+
+- ``gym.make("penaltyzoo/Keeper-v0")``'s cost per step (random keeper actions, the default
+  kicker, resets included) against ``gym.make("CartPole-v1")``'s: the issue's target is at most
+  2x;
+- ``penaltyzoo.env()``'s cost per agent step (each ``env.step`` of an ``agent_iter`` loop with
+  random actions, dead steps and resets included) against PettingZoo's own ``rps_v2`` driven
+  the same way: the target is to stay about 1x.
+
 Every figure is per keeper cycle (the kick, the dead steps and the resets are counted in the time
 of the loops that have them).  The issue's target is "env step <= 8 bare steps": (e) against (a).
 
@@ -32,20 +41,25 @@ import argparse
 import json
 import math
 import platform
+import statistics
 import time
 
+import gymnasium as gym
 import numpy as np
 import pymunk
 from gymnasium import spaces
 from pettingzoo import AECEnv
+from pettingzoo.classic import rps_v2
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 import penaltyzoo
 from penaltyzoo.envs.aec import _OrderEnforcingWrapper
+from penaltyzoo.play import gym_views  # noqa: F401  (registers penaltyzoo/Keeper-v0)
 from penaltyzoo.sim.physics import Simulator
 from penaltyzoo.sim.presets import make_preset
 
 TARGET_RATIO = 8.0
+KEEPER_VS_CARTPOLE = 2.0
 
 
 def _actions(n: int, n_actions: int, seed: int = 0) -> list[int]:
@@ -204,14 +218,84 @@ def bench_empty(steps: int, wrapper) -> float:
     return time.perf_counter() - t0
 
 
+def cpu_gym(env_id: str, steps: int) -> float:
+    """CPU seconds of ``steps`` random steps of ``gym.make(env_id)``, resets included."""
+    env = gym.make(env_id)
+    env.action_space.seed(0)
+    actions = _actions(steps, env.action_space.n)
+    env.reset(seed=0)
+    t0 = time.process_time()
+    for action in actions:
+        _obs, _reward, terminated, truncated, _info = env.step(action)
+        if terminated or truncated:
+            env.reset()
+    seconds = time.process_time() - t0
+    env.close()
+    return seconds
+
+
+def cpu_agent_steps(env: AECEnv, steps: int) -> float:
+    """CPU seconds of ``steps`` agent steps (``env.step`` calls, dead steps included) of an
+    ``agent_iter`` loop with random actions (each agent's space sampled, seeded), resets
+    included."""
+    env.reset(seed=0)
+    for agent in env.possible_agents:
+        env.action_space(agent).seed(0)
+    done = 0
+    t0 = time.process_time()
+    while done < steps:
+        for agent in env.agent_iter():
+            _obs, _reward, terminated, truncated, _info = env.last()
+            env.step(None if terminated or truncated else env.action_space(agent).sample())
+            done += 1
+            if done == steps:
+                break
+        env.reset()
+    return time.process_time() - t0
+
+
+def bench_ratios(steps: int, repeat: int) -> dict:
+    """Keeper-v0 / CartPole-v1 per step and penaltyzoo.env() / rps_v2 per agent step: CPU
+    time, the median of ``repeat`` runs taken in turns."""
+    loops = {
+        "keeper_v0": lambda: cpu_gym("penaltyzoo/Keeper-v0", steps),
+        "cartpole_v1": lambda: cpu_gym("CartPole-v1", steps),
+        "penaltyzoo_aec": lambda: cpu_agent_steps(penaltyzoo.env(), steps),
+        "rps_v2": lambda: cpu_agent_steps(rps_v2.env(), steps),
+    }
+    runs: dict[str, list[float]] = {name: [] for name in loops}
+    for _ in range(repeat):
+        for name, run in loops.items():
+            runs[name].append(run())
+    us = {name: statistics.median(r) / steps * 1e6 for name, r in runs.items()}
+    keeper = us["keeper_v0"] / us["cartpole_v1"]
+    aec = us["penaltyzoo_aec"] / us["rps_v2"]
+    print(f"CPU time per step, median of {repeat}, {steps} steps a run:")
+    for name, value in us.items():
+        print(f"  {name:<15} {value:>8.2f} us")
+    verdict = "PASS" if keeper <= KEEPER_VS_CARTPOLE else "MISS"
+    print(f"Keeper-v0 / CartPole-v1 per step: {keeper:.2f}x (target <= "
+          f"{KEEPER_VS_CARTPOLE:g}x) -> {verdict}")
+    print(f"penaltyzoo.env() / rps_v2 per agent step: {aec:.2f}x (about 1x: kept)")
+    return {"cpu_us_per_step": {k: round(v, 3) for k, v in us.items()},
+            "keeper_vs_cartpole": round(keeper, 3), "aec_vs_rps": round(aec, 3),
+            "keeper_verdict": verdict}
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--steps", type=int, default=100_000, help="cycles per loop")
     parser.add_argument("--repeat", type=int, default=1,
                         help="time each loop this many times and keep the fastest")
+    parser.add_argument("--ratio-steps", type=int, default=20_000,
+                        help="steps per run of the two ratios (0: skip them)")
+    parser.add_argument("--ratio-repeat", type=int, default=5,
+                        help="runs of each ratio's loops; the median is kept (at least 3)")
     args = parser.parse_args(argv)
     if args.steps < 1 or args.repeat < 1:
         parser.error("--steps and --repeat must be positive")
+    if args.ratio_steps < 0 or args.ratio_repeat < 3:
+        parser.error("--ratio-steps must be 0 or more and --ratio-repeat at least 3")
     n = args.steps
     preset = make_preset("hfo")
     # the thesis's kicker: power 40 at whole degrees in [-30, 30]
@@ -258,6 +342,8 @@ def main(argv: list[str] | None = None) -> dict:
         "floor_vs_bare": round(floor, 3),
         "verdict": verdict,
     }
+    if args.ratio_steps:
+        result["ratios"] = bench_ratios(args.ratio_steps, args.ratio_repeat)
     assert all(math.isfinite(v) for v in us.values())
     print(json.dumps(result))
     return result

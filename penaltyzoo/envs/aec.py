@@ -68,6 +68,8 @@ class raw_env(AECEnv):
         opts = self.options = EnvOptions.from_kwargs(kwargs)
         p = self.preset = make_preset(opts.preset, opts.preset_overrides)
         self.sim = Simulator(p, opts.noise)
+        # the ball's trail is drawn only; an env that never renders does not keep it
+        self.sim.keep_trail = opts.render_mode is not None
         self.run_up_cycles, self.max_cycles = int(opts.run_up_cycles), int(opts.max_cycles)
         self.centre_half_width = opts.centre_half_width_of(p)
         self.render_mode = opts.render_mode
@@ -105,7 +107,7 @@ class raw_env(AECEnv):
         self.observation_spaces = {KICKER: self.kicker_obs.space,
                                    KEEPER: self.keeper_obs.space}
         table = self.keeper_action_table
-        continuous = is_continuous(table)
+        continuous = self._keeper_continuous = is_continuous(table)
         self.action_spaces = {KICKER: kicker_space,
                               KEEPER: table.space if continuous else spaces.Discrete(len(table))}
         self.keeper_mirror_action = None if continuous else mirror_permutation(table)
@@ -175,7 +177,7 @@ class raw_env(AECEnv):
             self.agent_selection = KEEPER
             return
         table = self.keeper_action_table
-        self.cycle_step(table.action(action) if is_continuous(table)
+        self.cycle_step(table.action(action) if self._keeper_continuous
                         else table[self._keeper_index(action)])
 
     # The two halves of a step.  ``step`` takes turns through them; the parallel env
@@ -235,24 +237,26 @@ class raw_env(AECEnv):
     def cycle_step(self, keeper_action: Action) -> None:
         """One simulator cycle with the keeper taking ``keeper_action`` (an entry of its table,
         or ``actions.STAY``, the no-dash): physics, rewards, infos and, at the end, the record."""
+        sim = self.sim
         if keeper_action.kind == CATCH:
-            ended = self.sim.step_catch(keeper_action.angle)
+            ended = sim.step_catch(keeper_action.angle)
         else:
-            ended = self.sim.step(keeper_action.power, keeper_action.angle)
+            ended = sim.step(keeper_action.power, keeper_action.angle)
         self._keeper_steps += 1
-        self._state = self.sim.state()
-        truncated = not ended and self.sim.cycle >= self.max_cycles
+        state = self._state = sim.state()
+        truncated = not ended and sim.cycle >= self.max_cycles
         if truncated:
-            self.sim.end("timeout")
-        outcome = self.sim.outcome
-        keeper_r = self.reward_fn(self._state, outcome)
+            sim.end("timeout")
+        outcome = sim.outcome
+        keeper_r = self.reward_fn(state, outcome)
         self.rewards[KEEPER] = keeper_r
         self._keeper_return += keeper_r
+        # the info dict is the same object every step: only its live keys change
         info = self.infos[KEEPER]
-        info["cycle"] = self.sim.cycle
-        info["kicked"] = self.sim.kicked
+        info["cycle"] = sim.cycle
+        info["kicked"] = sim.kicked
         info["shot_taken"] = self._shot_taken
-        info["state"] = self._state
+        info["state"] = state
         if outcome is not None:
             kicker_r = self.kicker_rewards["goal" if outcome == "goal" else "other"]
             self.rewards[KICKER] = kicker_r
@@ -262,7 +266,10 @@ class raw_env(AECEnv):
             self.rewards[KICKER] = 0.0
             if not self._shot_taken:
                 self._kicker_turn()
-        self._accumulate_rewards()
+        # AECEnv._accumulate_rewards, inline: this runs every cycle
+        cumulative = self._cumulative_rewards
+        for a, r in self.rewards.items():
+            cumulative[a] += r
         if self.render_mode == "human":
             self.render()
 

@@ -62,6 +62,13 @@ def box_shot(action: Any, space: spaces.Box) -> tuple[float, float]:
     Only real numbers are taken (an int or float array; no bool, complex, object or string:
     ``["10", "40"]`` is refused, as the keeper refuses ``'2'``); a value within
     :data:`BOX_TOLERANCE` of the box is put on its edge, one further out is refused."""
+    if type(action) is np.ndarray and action.shape == (2,) and action.dtype.kind == "f":
+        # the usual case, a float array inside the box, without numpy's per-call checks: the
+        # same floats the clip would keep (a NaN fails the comparisons and is refused below)
+        angle, power = float(action[0]), float(action[1])
+        low, high = space.low, space.high
+        if float(low[0]) <= angle <= float(high[0]) and float(low[1]) <= power <= float(high[1]):
+            return angle, power
     arr = np.asarray(action) if not isinstance(action, (str, bytes)) else None
     if arr is None or arr.dtype.kind not in "iuf":
         kind = "a string" if arr is None else f"dtype {arr.dtype}"

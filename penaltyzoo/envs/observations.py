@@ -9,6 +9,7 @@ explicit :class:`SignedPermutation` of the features, else None.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -129,28 +130,20 @@ class ThesisObservation:
         self.mirror = SignedPermutation(
             np.arange(n).reshape(self.n_angle, self.n_distance)[::-1].ravel(),
             np.ones(n, np.float32)) if symmetric else None
+        # every observation there is, made once: encode hands out a copy of one
+        self._one_hot = list(np.eye(n, dtype=np.float32))
 
     def bins(self, state: SimState) -> tuple[int, int]:
         dx, dy = state.ball_x - state.keeper_x, state.ball_y - state.keeper_y
         angle = math.degrees(math.atan2(dy, dx))
         dist = math.hypot(dx, dy)
-        return _bisect(self._a_inner, angle), _bisect(self._d_inner, dist)
+        # a bin's index is the number of inner edges at or below the value (the outer bins
+        # open-ended; NaN, below none, falls in the last)
+        return bisect_right(self._a_inner, angle), bisect_right(self._d_inner, dist)
 
     def encode(self, state: SimState) -> np.ndarray:
         a, d = self.bins(state)
-        obs = np.zeros(self.space.shape, np.float32)
-        obs[a * self.n_distance + d] = 1.0
-        return obs
-
-
-def _bisect(inner_edges: list[float], value: float) -> int:
-    """Index of the bin holding value, the outer bins open-ended (a tiny list: linear scan)."""
-    i = 0
-    for edge in inner_edges:
-        if value < edge:
-            return i
-        i += 1
-    return i
+        return self._one_hot[a * self.n_distance + d].copy()
 
 
 class KinematicObservation:

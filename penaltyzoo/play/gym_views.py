@@ -72,10 +72,12 @@ class KeeperEnv(_View):
 
     def step(self, action):
         step = self.trial.keeper_step(action)
-        if step.done:
+        _obs, _action, reward, next_obs, terminated, truncated, info = step
+        if terminated or truncated:
             self.last_record = self.trial.record
             self.kicker.end_trial(self.last_record)
-        return self._result(step)
+        # _result(step), inline: this runs every cycle (the info copied, as the env reuses it)
+        return next_obs, float(reward), terminated, truncated, dict(info)
 
 
 class KickerEnv(_View):

@@ -2,9 +2,11 @@
 
 Motion follows rcssserver, once per cycle and in its order: ``vel += accel`` (accel capped),
 ``|vel|`` capped, noise ``vel += polar(U(0, rand*|vel|), U(-pi, pi))``, ``pos += vel``,
-``vel *= decay``.  Velocities here are in metres per cycle; the pymunk bodies are kinematic and
-pymunk integrates ``pos += vel * dt`` with ``dt`` = one cycle in seconds, so SI units hold inside
-the space.
+``vel *= decay``.  Velocities here are in metres per cycle; the pymunk bodies are kinematic, so
+SI units hold inside the space with ``dt`` = one cycle in seconds.  Only Chipmunk's
+``cpBodyUpdatePosition``, ``p += (v + v_bias) * dt``, moves a kinematic body (the filters keep
+the solver out), so the simulator does that sum on its own floats, the same IEEE operations
+(``tests/test_kinematic.py`` holds it to ``Space.step``); the bodies take them when read.
 
 pymunk has no continuous collision detection and a ball at the 3 m/cycle cap moves 35 ball radii
 a cycle, so the ball is never left to pymunk's contact solver: each cycle its path is swept
@@ -21,7 +23,6 @@ arrives counts for the keeper.  Nothing in this module knows about learning.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -35,9 +36,7 @@ from penaltyzoo.sim.state import SimState
 
 _POSTS = 0b1
 _MOVERS = 0b10
-# Body.velocity's setter itself: the same C call as ``body.velocity = v`` without the Python-level
-# ``__setattr__`` that pymunk's bodies route every attribute assignment through
-_set_velocity = pymunk.Body.velocity.fset
+_new_tuple = tuple.__new__
 
 
 class Simulator:
@@ -50,11 +49,12 @@ class Simulator:
         self.space.gravity = (0.0, 0.0)
         self.dt = preset.cycle_seconds
         p = preset
-        self.ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.keeper_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self._ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self._keeper_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.kicker_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         movers = pymunk.ShapeFilter(categories=_MOVERS, mask=0)
-        for body, radius in ((self.ball_body, p.ball_radius), (self.keeper_body, p.player_radius),
+        for body, radius in ((self._ball_body, p.ball_radius),
+                             (self._keeper_body, p.player_radius),
                              (self.kicker_body, p.player_radius)):
             shape = pymunk.Circle(body, radius)
             shape.filter = movers      # contacts are resolved by the sweeps, not the solver
@@ -83,6 +83,10 @@ class Simulator:
         self._back_x = -p.goal_depth + p.player_radius
         self._half_width = p.field_width / 2
         self._end_of_cycle = p.capture_rule == "end_of_cycle"
+        self._dashes: dict[tuple[float, float], tuple[float, float]] = {}
+        # the ball's path, cycle by cycle, for the renderer (and tests); an env that never
+        # renders turns it off rather than append a point a cycle nobody reads
+        self.keep_trail = True
         self.rng = None
         self.reset(np.random.default_rng(0))
 
@@ -93,12 +97,9 @@ class Simulator:
             self.uniform = Uniforms(rng)
         self.rng = rng
         self.cycle = 0
-        # positions are kept as floats and mirrored into the pymunk bodies, which are read once
-        # per cycle after pymunk has integrated them
+        # the moving bodies' positions are these floats (the bodies take them when read)
         self.bx, self.by = p.penalty_distance, 0.0
         self.kx, self.ky = 0.0, float(keeper_y)
-        self.ball_body.position = (self.bx, self.by)
-        self.keeper_body.position = (self.kx, self.ky)
         bearing = math.radians(p.kicker_bearing)      # the kicker faces the goal (-x)
         self.kicker_body.position = (p.penalty_distance + p.kicker_distance * math.cos(bearing),
                                      p.kicker_distance * math.sin(bearing))
@@ -130,15 +131,25 @@ class Simulator:
         replaying reference measurements and staged situations; the kick's geometry stays the
         preset's."""
         self.bx, self.by = float(x), float(y)
-        self.ball_body.position = (self.bx, self.by)
         self.ball_vel = (float(vx), float(vy))
         self.trail = [(self.bx, self.by)]
 
     def place_keeper(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
         """Put the keeper at ``(x, y)`` moving ``(vx, vy)`` m/cycle (the trainer's move)."""
         self.kx, self.ky = float(x), float(y)
-        self.keeper_body.position = (self.kx, self.ky)
         self.keeper_vel = (float(vx), float(vy))
+
+    @property
+    def ball_body(self) -> pymunk.Body:
+        """The ball's kinematic body in the space, at the ball's position now."""
+        self._ball_body.position = (self.bx, self.by)
+        return self._ball_body
+
+    @property
+    def keeper_body(self) -> pymunk.Body:
+        """The keeper's kinematic body in the space, at the keeper's position now."""
+        self._keeper_body.position = (self.kx, self.ky)
+        return self._keeper_body
 
     @property
     def ball_pos(self) -> tuple[float, float]:
@@ -155,7 +166,9 @@ class Simulator:
     def state(self) -> SimState:
         """Ball and keeper now: positions in m, velocities in m/cycle."""
         bv, kv = self.ball_vel, self.keeper_vel
-        return SimState(self.bx, self.by, bv[0], bv[1], self.kx, self.ky, kv[0], kv[1])
+        # SimState(...) without its Python-level __new__: this runs every cycle
+        return _new_tuple(SimState, (self.bx, self.by, bv[0], bv[1], self.kx, self.ky, kv[0],
+                                     kv[1]))
 
     # ------------------------------------------------------------------ actions
     def set_shot(self, angle_deg: float, power: float, at_cycle: int | None = None) -> None:
@@ -176,10 +189,13 @@ class Simulator:
             angle_deg += sd * self.uniform.normal()
         return kick.kick_accel(self.preset, angle_deg, power, self.ball_vel, polar)
 
-    @functools.lru_cache(maxsize=64)  # noqa: B019  (a handful of actions, one simulator)
     def dash_accel(self, power: float, direction_deg: float) -> tuple[float, float]:
-        """The acceleration a dash gives, relative to a body facing +x (the kicker)."""
-        return self.preset.dash_accel(power, direction_deg)
+        """The acceleration a dash gives, relative to a body facing +x (the kicker), kept for
+        the next cycles' lookups (a table's few dashes; a continuous set's forgotten past 64)."""
+        if len(self._dashes) >= 64:
+            self._dashes.clear()
+        dash = self._dashes[power, direction_deg] = self.preset.dash_accel(power, direction_deg)
+        return dash
 
     def _accelerate(self, vel, accel, speed_max, rand, noisy):
         vx, vy = vel
@@ -212,23 +228,25 @@ class Simulator:
                                   self.noise.ball)
         if self.kicked and self.shot_speed != self.shot_speed:     # NaN: the kick cycle
             self.shot_speed = math.hypot(*bv)
-        kv = self._accelerate(self.keeper_vel, self.dash_accel(keeper_power, keeper_dir_deg),
-                              p.player_speed_max, p.player_rand, self.noise.keeper)
+        dash = self._dashes.get((keeper_power, keeper_dir_deg)) or self.dash_accel(
+            keeper_power, keeper_dir_deg)
+        kv = self._accelerate(self.keeper_vel, dash, p.player_speed_max, p.player_rand,
+                              self.noise.keeper)
         kv = self._confine_keeper(kv)
 
         t_end, event = 1.0, None
         if bv[0] != 0.0 or bv[1] != 0.0:
             t_end, event = self._post_sweep(bv) if self._end_of_cycle else self._sweep(bv, kv)
-        # kinematic bodies: pymunk moves each by velocity * dt, which is one cycle's displacement
+        # kinematic bodies: each moves by velocity * dt, one cycle's displacement, summed as
+        # cpBodyUpdatePosition sums it (the + 0.0 is its zero v_bias: it keeps the zeros' signs)
         dt = self.dt
-        _set_velocity(self.ball_body, (bv[0] * t_end / dt, bv[1] * t_end / dt))
-        _set_velocity(self.keeper_body, (kv[0] / dt, kv[1] / dt))
-        self.space.step(dt)
         px, py = self.bx, self.by
-        self.bx, self.by = self.ball_body.position
-        self.kx, self.ky = self.keeper_body.position
+        self.bx = px + (bv[0] * t_end / dt + 0.0) * dt
+        self.by = py + (bv[1] * t_end / dt + 0.0) * dt
+        self.kx, self.ky = self.kx + (kv[0] / dt + 0.0) * dt, self.ky + (kv[1] / dt + 0.0) * dt
         self.cycle += 1
-        self.trail.append((self.bx, self.by))
+        if self.keep_trail:
+            self.trail.append((self.bx, self.by))
         self.ball_vel = self._post_event_velocity(event, bv)
         self.keeper_vel = (kv[0] * p.player_decay, kv[1] * p.player_decay)
         # the referee reads this cycle's end (self, read-only) and says what changes
@@ -263,10 +281,10 @@ class Simulator:
     def _hold(self, c: catch.Catch) -> None:
         """The keeper has caught the ball: it stands holding it, and the cycle ends there."""
         self.kx, self.ky = c.keeper_pos
-        self.keeper_body.position = c.keeper_pos
         self.keeper_vel = (0.0, 0.0)
         self.cycle += 1
-        self.trail.append((self.bx, self.by))
+        if self.keep_trail:
+            self.trail.append((self.bx, self.by))
         self.outcome, self.crossing_y, self.last_dir = c.outcome, c.crossing_y, c.last_dir
 
     def _confine_keeper(self, kv: tuple[float, float]) -> tuple[float, float]:
