@@ -74,7 +74,9 @@ class ScriptedKicker(BaseAgent):
             # the wait (a kicker that may wait: the table's last entry) is not a shot
             cost[[a.kind == WAIT.kind for a in actions]] = np.inf
             return int(np.argmin(cost))
-        angle = float(np.clip(angle_deg, space.low[0], space.high[0]))
+        # clipped in Python floats (np.clip costs ~4 us a shot): the float32 array is the same
+        low, high = float(space.low[0]), float(space.high[0])
+        angle = low if angle_deg < low else high if angle_deg > high else angle_deg
         return np.array([angle, min(power, float(space.high[1]))], dtype=np.float32)
 
     def shots_of(self, angles: np.ndarray, power: float) -> np.ndarray:
@@ -109,11 +111,13 @@ class SpreadKicker(ScriptedKicker):
             raise ValueError(f"angle_range [{lo:g}, {hi:g}] holds no whole degree; widen it or "
                              "pass whole_degrees = false")
         self.name = f"spread[{lo:g},{hi:g}]" + (f"{self.offset:+g}" if self.offset else "")
+        # the whole degrees drawn from: low and high (exclusive), once
+        self._degrees = (int(np.ceil(lo)), int(np.floor(hi)) + 1)
 
     def choose(self) -> tuple[float, float]:
         lo, hi = self.angle_range
         if self.whole_degrees:
-            angle = float(self.rng.integers(int(np.ceil(lo)), int(np.floor(hi)) + 1))
+            angle = float(self.rng.integers(*self._degrees))
         else:
             angle = float(self.rng.uniform(lo, hi))
         return angle + self.offset, self.power

@@ -142,13 +142,14 @@ class raw_env(AECEnv):
             self.np_random, _ = seeding.np_random(seed)
         self.sim.reset(self.np_random)
         self.reward_fn.reset()
-        self.agents = self.possible_agents[:]
-        self.rewards = {a: 0.0 for a in self.agents}
-        self._cumulative_rewards = {a: 0.0 for a in self.agents}
-        self.terminations = {a: False for a in self.agents}
-        self.truncations = {a: False for a in self.agents}
-        self._state = self.sim.state()
-        self.infos = {a: start_info(self._state) for a in self.agents}
+        agents = self.agents = self.possible_agents[:]
+        # new dicts every trial (a caller may keep the last trial's), made in C
+        self.rewards = dict.fromkeys(agents, 0.0)
+        self._cumulative_rewards = dict.fromkeys(agents, 0.0)
+        self.terminations = dict.fromkeys(agents, False)
+        self.truncations = dict.fromkeys(agents, False)
+        state = self._state = self.sim.state()
+        self.infos = {KICKER: start_info(state), KEEPER: start_info(state)}
         self.agent_selection = KICKER
         self._shot_taken = False
         if self.kicker_may_wait:
@@ -198,8 +199,9 @@ class raw_env(AECEnv):
                 self._shoot(shot.angle, shot.power)
         else:
             self._shoot(*box_shot(action, self.action_spaces[KICKER]))
-        self.rewards = {a: 0.0 for a in self.agents}
-        self._accumulate_rewards()
+        # nobody is paid for the kick: the rewards are zeros, which add nothing to the
+        # cumulative rewards (AECEnv._accumulate_rewards of zeros)
+        self.rewards = dict.fromkeys(self.agents, 0.0)
 
     def _shoot(self, angle: float, power: float) -> None:
         # a kicker that may wait shoots now; one that may not shoots at once, struck after the
@@ -263,13 +265,13 @@ class raw_env(AECEnv):
             self._kicker_return += kicker_r
             self._finish(truncated)
         else:
-            self.rewards[KICKER] = 0.0
+            kicker_r = self.rewards[KICKER] = 0.0
             if not self._shot_taken:
                 self._kicker_turn()
-        # AECEnv._accumulate_rewards, inline: this runs every cycle
+        # AECEnv._accumulate_rewards of the two rewards, inline: this runs every cycle
         cumulative = self._cumulative_rewards
-        for a, r in self.rewards.items():
-            cumulative[a] += r
+        cumulative[KEEPER] += keeper_r
+        cumulative[KICKER] += kicker_r
         if self.render_mode == "human":
             self.render()
 

@@ -57,10 +57,16 @@ _OUTCOME_CODE = {name: i for i, name in enumerate(OUTCOMES)}
 _SIDE_CODE = {LEFT: 1, RIGHT: -1}
 
 
+# an info at reset, its state left to fill (in INFO_KEYS's order)
+_START: dict[str, Any] = {"cycle": 0, "kicked": False, "shot_taken": False, "state": None,
+                          "outcome": -1, **_RECORD_ZEROS}
+
+
 def start_info(state: SimState) -> dict[str, Any]:
     """An agent's info at ``reset``: cycle 0, nothing kicked, no outcome, the record's zeros."""
-    return {"cycle": 0, "kicked": False, "shot_taken": False, "state": state, "outcome": -1,
-            **_RECORD_ZEROS}
+    info = _START.copy()          # a new dict every reset, without building it key by key
+    info["state"] = state
+    return info
 
 
 def _finite(x: float) -> float:

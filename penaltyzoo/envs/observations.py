@@ -146,6 +146,11 @@ class ThesisObservation:
         return self._one_hot[a * self.n_distance + d].copy()
 
 
+def _unit(x: float) -> float:
+    """``x`` clipped to [-1, 1] (a NaN stays NaN, as under np.clip)."""
+    return -1.0 if x < -1.0 else 1.0 if x > 1.0 else x
+
+
 class KinematicObservation:
     """Ball position and velocity relative to the keeper, keeper position and velocity, and
     whether the ball has been struck; each scaled to about [-1, 1] by the preset's own sizes."""
@@ -185,10 +190,10 @@ class KickerObservation:
         self.space = spaces.Box(-1.0, 1.0, (3,), np.float32)
 
     def encode(self, state: SimState, cycle: int = 0) -> np.ndarray:
-        kx, ky = state.keeper_x, state.keeper_y
         p = self.preset
-        return np.clip(np.array([kx / p.penalty_distance, ky / p.half_goal, self.run_up],
-                                np.float32), -1.0, 1.0)
+        # clipped before the float32 cast, in Python (np.clip costs ~4 us): the same numbers
+        return np.array([_unit(state.keeper_x / p.penalty_distance),
+                         _unit(state.keeper_y / p.half_goal), _unit(self.run_up)], np.float32)
 
 
 class WatchingKickerObservation(KickerObservation):

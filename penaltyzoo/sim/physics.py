@@ -82,10 +82,10 @@ class Simulator:
         self._mouth_x = p.post_radius + p.player_radius
         self._back_x = -p.goal_depth + p.player_radius
         self._half_width = p.field_width / 2
+        self._half_goal, self._post_reach = p.half_goal, p.ball_radius + p.post_radius
         self._end_of_cycle = p.capture_rule == "end_of_cycle"
         self._dashes: dict[tuple[float, float], tuple[float, float]] = {}
-        # the ball's path, cycle by cycle, for the renderer (and tests); an env that never
-        # renders turns it off rather than append a point a cycle nobody reads
+        # the ball's path for the renderer (and tests): off in an env that never renders
         self.keep_trail = True
         self.rng = None
         self.reset(np.random.default_rng(0))
@@ -233,7 +233,6 @@ class Simulator:
         kv = self._accelerate(self.keeper_vel, dash, p.player_speed_max, p.player_rand,
                               self.noise.keeper)
         kv = self._confine_keeper(kv)
-
         t_end, event = 1.0, None
         if bv[0] != 0.0 or bv[1] != 0.0:
             t_end, event = self._post_sweep(bv) if self._end_of_cycle else self._sweep(bv, kv)
@@ -247,7 +246,12 @@ class Simulator:
         self.cycle += 1
         if self.keep_trail:
             self.trail.append((self.bx, self.by))
-        self.ball_vel = self._post_event_velocity(event, bv)
+        if event is None:       # the usual cycle: _post_event_velocity's last lines, inline
+            if bv[0] != 0.0 or bv[1] != 0.0:
+                self.last_dir = bv
+            self.ball_vel = (bv[0] * p.ball_decay, bv[1] * p.ball_decay)
+        else:
+            self.ball_vel = self._post_event_velocity(event, bv)
         self.keeper_vel = (kv[0] * p.player_decay, kv[1] * p.player_decay)
         # the referee reads this cycle's end (self, read-only) and says what changes
         if self._end_of_cycle:
@@ -333,13 +337,17 @@ class Simulator:
     def _post_sweep(self, bv, t_end=1.0, event=None):
         """A post hit earlier than ``t_end`` in this cycle: a swept circle against the static
         post shapes, once the ball is near the line (rcssserver too sweeps the posts)."""
-        p = self.preset
         bx, by = self.bx, self.by
         x1, y1 = bx + bv[0], by + bv[1]
-        if min(bx, x1) <= p.ball_radius + p.post_radius:
+        # pymunk is asked only of a path that passes near a post: within reach of the line and
+        # of a post's y (the margin keeps the cull clear of rounding; pymunk decides the hit)
+        reach, hg = self._post_reach, self._half_goal
+        lo, hi = (by, y1) if by <= y1 else (y1, by)
+        if min(bx, x1) <= reach and (lo - hg <= reach + 1e-6 and hg - hi <= reach + 1e-6
+                                     or lo + hg <= reach + 1e-6 and -hg - hi <= reach + 1e-6):
             # only a hit the ball moves into counts: a ball that left a post last cycle starts
             # touching it (alpha 0) and would otherwise stick there
-            for hit in self.space.segment_query((bx, by), (x1, y1), p.ball_radius,
+            for hit in self.space.segment_query((bx, by), (x1, y1), self.preset.ball_radius,
                                                 self._post_filter):
                 nx, ny = hit.normal
                 if hit.alpha < t_end and bv[0] * nx + bv[1] * ny < 0.0:
@@ -381,19 +389,11 @@ class Simulator:
     def record(self, centre_half_width: float, truncated: bool = False) -> dict:
         """The flat trial record of records.TRIAL_FIELDS."""
         angle, power = self.shot if self.shot is not None else (math.nan, math.nan)
-        kx, ky = self.kx, self.ky
-        return {
-            "outcome": self.outcome or "timeout",
-            "shot_angle_deg": angle,
-            "shot_power": power,
-            "shot_speed": self.shot_speed,
-            "crossing_y": self.crossing_y,
+        return {   # (in TRIAL_FIELDS's order)
+            "outcome": self.outcome or "timeout", "shot_angle_deg": angle, "shot_power": power,
+            "shot_speed": self.shot_speed, "crossing_y": self.crossing_y,
             "side": side_of(self.crossing_y, centre_half_width),
-            "keeper_x": kx,
-            "keeper_y": ky,
-            "cycles": self.cycle,
-            "touched": self.touched,
-            "hit_post": self.hit_post,
-            "truncated": truncated,
+            "keeper_x": self.kx, "keeper_y": self.ky, "cycles": self.cycle,
+            "touched": self.touched, "hit_post": self.hit_post, "truncated": truncated,
             "preset": self.preset.name,
         }
