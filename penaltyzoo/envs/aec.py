@@ -320,6 +320,7 @@ class raw_env(AECEnv):
             return None
         if self._renderer is None:
             self._renderer = Renderer(self.preset, self.render_mode, self.metadata["render_fps"])
+            self.sim.keep_trail = True        # a render_mode set after the env was made
         return self._renderer.draw(self.sim)
 
     def close(self) -> None:

@@ -3,10 +3,9 @@
 Motion follows rcssserver, once per cycle and in its order: ``vel += accel`` (accel capped),
 ``|vel|`` capped, noise ``vel += polar(U(0, rand*|vel|), U(-pi, pi))``, ``pos += vel``,
 ``vel *= decay``.  Velocities here are in metres per cycle; the pymunk bodies are kinematic, so
-SI units hold inside the space with ``dt`` = one cycle in seconds.  Only Chipmunk's
-``cpBodyUpdatePosition``, ``p += (v + v_bias) * dt``, moves a kinematic body (the filters keep
-the solver out), so the simulator does that sum on its own floats, the same IEEE operations
-(``tests/test_kinematic.py`` holds it to ``Space.step``); the bodies take them when read.
+SI units hold inside the space with ``dt`` = one cycle in seconds.  Only ``p += (v + v_bias) *
+dt`` (Chipmunk's ``cpBodyUpdatePosition``) moves a kinematic body: the simulator sums it on its
+own floats, bit for bit (``tests/test_kinematic.py``), and a body stands there when read.
 
 pymunk has no continuous collision detection and a ball at the 3 m/cycle cap moves 35 ball radii
 a cycle, so the ball is never left to pymunk's contact solver: each cycle its path is swept
@@ -84,10 +83,14 @@ class Simulator:
         self._half_width = p.field_width / 2
         self._half_goal, self._post_reach = p.half_goal, p.ball_radius + p.post_radius
         self._end_of_cycle = p.capture_rule == "end_of_cycle"
+        # the kicker stands at the preset's spot, facing the goal (-x), unless the start is drawn
+        self._drawn_start = p.drawn_start
+        bearing = math.radians(p.kicker_bearing)
+        self.kicker_body.position = (p.penalty_distance + p.kicker_distance * math.cos(bearing),
+                                     p.kicker_distance * math.sin(bearing))
         self._dashes: dict[tuple[float, float], tuple[float, float]] = {}
-        # the ball's path for the renderer (and tests): off in an env that never renders
-        self.keep_trail = True
-        self.rng = None
+        # keep_trail: the ball's path for the renderer (and tests), off in an env that never renders
+        self.keep_trail, self.rng = True, None
         self.reset(np.random.default_rng(0))
 
     # ------------------------------------------------------------------ state
@@ -100,9 +103,6 @@ class Simulator:
         # the moving bodies' positions are these floats (the bodies take them when read)
         self.bx, self.by = p.penalty_distance, 0.0
         self.kx, self.ky = 0.0, float(keeper_y)
-        bearing = math.radians(p.kicker_bearing)      # the kicker faces the goal (-x)
-        self.kicker_body.position = (p.penalty_distance + p.kicker_distance * math.cos(bearing),
-                                     p.kicker_distance * math.sin(bearing))
         self.ball_vel = (0.0, 0.0)
         self.keeper_vel = (0.0, 0.0)
         self.shot: tuple[float, float] | None = None   # (angle_deg, power)
@@ -119,11 +119,12 @@ class Simulator:
         self._post_normal = (1.0, 0.0)
         self.trail: list[tuple[float, float]] = [(self.bx, self.by)]
         # a shot's angle is measured from the line to the goal centre: 0 from the penalty spot
-        if p.drawn_start:
+        self.shot_bearing = 0.0
+        if self._drawn_start:
             x, y, vx, vy = start.draw_start(p, self.uniform)
             self.place_ball(x, y, vx, vy)
             self.kicker_body.position = start.kicker_position(p, x, y)
-        self.shot_bearing = start.goal_bearing(self.bx, self.by) if p.drawn_start else 0.0
+            self.shot_bearing = start.goal_bearing(self.bx, self.by)
 
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
         """Put the ball at ``(x, y)`` moving ``(vx, vy)`` m/cycle, as rcssserver's trainer moves
@@ -385,7 +386,6 @@ class Simulator:
             self.outcome = outcome
             self.crossing_y = referee.extrapolate(self.bx, self.by, self.last_dir, self.kicked)
 
-    # ------------------------------------------------------------------ the record
     def record(self, centre_half_width: float, truncated: bool = False) -> dict:
         """The flat trial record of records.TRIAL_FIELDS."""
         angle, power = self.shot if self.shot is not None else (math.nan, math.nan)
