@@ -17,10 +17,13 @@ f. empty_pz:  through PettingZoo's own ``OrderEnforcingWrapper``;
 g. empty_pzoo: through penaltyzoo's faster subclass of it (the wrapper ``env()`` uses).
 
 The floors say what the API alone costs: (g) + (b) is the least any wrapped AEC env that steps
-pymunk once a cycle can cost, before a line of physics.
+pymunk once a cycle can cost, before a line of physics.  (The simulator itself no longer crosses
+into pymunk every cycle: it moves its kinematic bodies on its own floats, as Chipmunk would, and
+asks pymunk's space only for the post sweeps.)
 
 Then two ratios, each measured in this run in CPU time (``time.process_time``), the median of
-``--repeat`` runs (at least 3), the loops taking turns:
+``--ratio-repeat`` runs (default 5, at least 3) of ``--ratio-steps`` steps, the loops taking
+turns:
 
 - ``gym.make("penaltyzoo/Keeper-v0")``'s cost per step (random keeper actions, the default
   kicker, resets included) against ``gym.make("CartPole-v1")``'s: the issue's target is at most
