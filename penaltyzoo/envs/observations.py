@@ -9,6 +9,7 @@ explicit :class:`SignedPermutation` of the features, else None.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -129,28 +130,25 @@ class ThesisObservation:
         self.mirror = SignedPermutation(
             np.arange(n).reshape(self.n_angle, self.n_distance)[::-1].ravel(),
             np.ones(n, np.float32)) if symmetric else None
+        # every observation there is, made once: encode hands out a copy of one
+        self._one_hot = list(np.eye(n, dtype=np.float32))
 
     def bins(self, state: SimState) -> tuple[int, int]:
         dx, dy = state.ball_x - state.keeper_x, state.ball_y - state.keeper_y
         angle = math.degrees(math.atan2(dy, dx))
         dist = math.hypot(dx, dy)
-        return _bisect(self._a_inner, angle), _bisect(self._d_inner, dist)
+        # a bin's index is the number of inner edges at or below the value (the outer bins
+        # open-ended; NaN, below none, falls in the last)
+        return bisect_right(self._a_inner, angle), bisect_right(self._d_inner, dist)
 
     def encode(self, state: SimState) -> np.ndarray:
         a, d = self.bins(state)
-        obs = np.zeros(self.space.shape, np.float32)
-        obs[a * self.n_distance + d] = 1.0
-        return obs
+        return self._one_hot[a * self.n_distance + d].copy()
 
 
-def _bisect(inner_edges: list[float], value: float) -> int:
-    """Index of the bin holding value, the outer bins open-ended (a tiny list: linear scan)."""
-    i = 0
-    for edge in inner_edges:
-        if value < edge:
-            return i
-        i += 1
-    return i
+def _unit(x: float) -> float:
+    """``x`` clipped to [-1, 1] (a NaN stays NaN, as under np.clip)."""
+    return -1.0 if x < -1.0 else 1.0 if x > 1.0 else x
 
 
 class KinematicObservation:
@@ -192,10 +190,10 @@ class KickerObservation:
         self.space = spaces.Box(-1.0, 1.0, (3,), np.float32)
 
     def encode(self, state: SimState, cycle: int = 0) -> np.ndarray:
-        kx, ky = state.keeper_x, state.keeper_y
         p = self.preset
-        return np.clip(np.array([kx / p.penalty_distance, ky / p.half_goal, self.run_up],
-                                np.float32), -1.0, 1.0)
+        # clipped before the float32 cast, in Python (np.clip costs ~4 us): the same numbers
+        return np.array([_unit(state.keeper_x / p.penalty_distance),
+                         _unit(state.keeper_y / p.half_goal), _unit(self.run_up)], np.float32)
 
 
 class WatchingKickerObservation(KickerObservation):
