@@ -97,6 +97,12 @@ class BanditKicker(ArmPolicyHolder, BaseAgent):
             raise RuntimeError("bandit kicker: setup() was not called")
         return self.arms.choose(self._table(self._key(observation)), self.rng, self.training)
 
+    def act_batch(self, observations: np.ndarray, infos: Mapping[str, Any] | None = None
+                  ) -> list[int]:
+        """:meth:`act` of each trial of a batch, in order (a frozen kicker learns nothing in
+        between, so these are the shots trial-by-trial play gives)."""
+        return [self.act(observation) for observation in observations]
+
     # ------------------------------------------------------------------ learning
     def learn(self, observation, action, reward, next_observation, terminated, truncated) -> None:
         if not self.training:

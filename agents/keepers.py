@@ -11,6 +11,7 @@ import numpy as np
 from penaltyzoo.agents.kickers import MixtureKicker
 from penaltyzoo.envs.actions import CATCH, DASH
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
+from penaltyzoo.play.oracle_reaction import OracleReaction
 from penaltyzoo.sim import catch
 
 # two dashes whose resting points lie this close to the target (m) are equally good
@@ -86,6 +87,13 @@ class OracleKeeper(BaseAgent):
         catches = [i for i, a in enumerate(actions) if a.kind == CATCH]
         self.catch_index = catches[0] if catches and p.catch_probability >= 1.0 else None
         self.catch_angle = actions[catches[0]].angle if catches else float("nan")
+        self.reaction = OracleReaction(p, actions)
+
+    def act_batch(self, observations: np.ndarray, infos: Mapping[str, Any]) -> np.ndarray:
+        """:meth:`act` of every game of a batch (``infos["state"]`` a ``(k, 8)`` array):
+        the same rule, vectorised (:class:`~penaltyzoo.play.oracle_reaction.OracleReaction`);
+        ties are drawn from its generator too, in another order than one game at a time."""
+        return self.reaction(np.asarray(infos["state"]).T, self.rng)
 
     def target_y(self, state: tuple[float, ...]) -> float | None:
         bx, by, vx, vy, kx, ky = state[:6]

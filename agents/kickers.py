@@ -17,6 +17,7 @@ import numpy as np
 from penaltyzoo.envs.inputs import BOX_TOLERANCE
 from penaltyzoo.envs.timing import WAIT
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
+from penaltyzoo.play.batch_acting import row_info
 
 
 def _pair(value: Sequence[float], name: str) -> tuple[float, float]:
@@ -230,6 +231,21 @@ class MixtureKicker(BaseAgent):
         if self.current is None:
             self.current = int(self.rng.choice(len(self.members), p=self.weights))
         return self.members[self.current].act(observation, info)
+
+    @property
+    def batch_ready(self) -> bool:
+        """A kicker mixture acts in batch (one act a trial); a keeper's does not."""
+        return self.role == "kicker"
+
+    def act_batch(self, observations: np.ndarray, infos: Mapping[str, Any]) -> list[Any]:
+        """The shots of a batch of trials from their first observations, in trial order: a
+        member drawn for each, as :meth:`act` draws it (frozen members hear ``end_trial``
+        later, which changes none of their shots)."""
+        shots = []
+        for k, observation in enumerate(observations):
+            member = self.members[int(self.rng.choice(len(self.members), p=self.weights))]
+            shots.append(member.act(observation, row_info(infos, k)))
+        return shots
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
         if self.current is not None:

@@ -18,6 +18,7 @@ import numpy as np
 
 from penaltyzoo.envs.actions import plan_label
 from penaltyzoo.play.agent import AgentContext, BaseAgent, make_agent
+from penaltyzoo.play.batch_acting import acts_in_batch
 
 
 class PlanKeeper(BaseAgent):
@@ -56,6 +57,20 @@ class PlanKeeper(BaseAgent):
         if blind and self.start <= cycle < self.start + self.hold:
             return self.action
         return self.base.act(observation, info)
+
+    @property
+    def batch_ready(self) -> bool:
+        """It acts in batch where its base keeper does."""
+        return acts_in_batch(self.base)
+
+    def act_batch(self, observations: np.ndarray, infos: Mapping[str, Any]) -> np.ndarray:
+        """:meth:`act` of every game of a batch: a game's cycle is ``infos["cycle"]`` (the
+        keeper acts once a cycle from cycle 0, so it is the count :meth:`act` keeps)."""
+        base = np.asarray(self.base.act_batch(observations, infos))
+        state, cycle = np.asarray(infos["state"]), np.asarray(infos["cycle"])
+        blind = (state[:, 2] == 0.0) & (state[:, 3] == 0.0)
+        planned = blind & (cycle >= self.start) & (cycle < self.start + self.hold)
+        return np.where(planned, self.action, base)
 
     def end_trial(self, record: Mapping[str, Any]) -> None:
         self.cycle = 0

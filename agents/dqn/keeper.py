@@ -19,6 +19,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from penaltyzoo.agents.dqn.batch_act import greedy_actions
 from penaltyzoo.agents.dqn.checkpoint import (
     CHECKPOINT_FORMAT,
     CHECKPOINT_VERSION,
@@ -216,6 +217,13 @@ class DQNKeeper(BaseAgent):
         if cached.__class__ is tuple:   # tied best actions: draw one each time
             return cached[int(self.rng.random() * len(cached))]
         return cached
+
+    def act_batch(self, observations: np.ndarray, infos: Any = None) -> np.ndarray:
+        """:meth:`act` of each row; a frozen keeper's in one forward of the batch."""
+        if self.training:
+            return np.array([self.act(o) for o in observations], np.int64)
+        self._require_setup()
+        return greedy_actions(self.learner.q, observations, self.config.symmetric, self.rng)
 
     # ------------------------------------------------------------------ learning
 

@@ -27,10 +27,12 @@ from penaltyzoo.core.provenance import header_lines, provenance
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_solution import GameValue
 from penaltyzoo.league.game.game_value import FAMILIES, game_of, measure_game_value
+from penaltyzoo.league.game.measure import DEFAULT_ENGINE
 from penaltyzoo.league.game.value_checks import late_plans, trained_keeper, trained_kicker
 from penaltyzoo.league.reports.game_value_report import game_value_blocks
 from penaltyzoo.league.run.config import load_league_config
 from penaltyzoo.league.workers.backends import make_backend
+from penaltyzoo.league.workers.tasks import ENGINES
 from penaltyzoo.train.progress import progress_line
 
 INTRO = ("Each scenario's game measured without learning: scripted keepers (run-up plans, "
@@ -84,6 +86,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="where the measurements are kept (default runs/game-value)")
     p.add_argument("--out", type=Path, default=Path("docs/scenarios.md"),
                    help="the markdown (and its .json beside it)")
+    p.add_argument("--engine", choices=ENGINES, default=DEFAULT_ENGINE,
+                   help="where the grid's matches play: the batched engine (default; the same "
+                   "counts) or the scalar AEC env")
     add_backend_arguments(p)
     add_progress_argument(p)
 
@@ -132,7 +137,7 @@ def _measure(name: str, entry: dict[str, Any], args: argparse.Namespace, backend
     gv = measure_game_value(entry["game"], name, seed=args.seed, half_width=args.half_width,
                             pilot=args.pilot, max_trials=args.max_trials,
                             mirror=not args.no_mirror, family=args.family,
-                            draws=args.draws, backend=backend,
+                            draws=args.draws, backend=backend, engine=args.engine,
                             store=store, progress=False if args.no_progress else None)
     # the checks play against the grid's Nash mixtures, which depend on its plans
     grid = "" if args.family == "hold" else f"{args.family}-"

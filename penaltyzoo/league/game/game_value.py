@@ -40,7 +40,7 @@ from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.game.cell_counts import CellCounts, cell_key
 from penaltyzoo.league.game.game_solution import GameValue, solve_game
-from penaltyzoo.league.game.measure import Cell, play_cells
+from penaltyzoo.league.game.measure import DEFAULT_ENGINE, Cell, play_cells
 from penaltyzoo.league.game.timed_grid import mirror_kickers, shots, timed_payloads
 from penaltyzoo.league.workers.backends import Backend
 from penaltyzoo.league.workers.tasks import AgentPayload
@@ -141,7 +141,7 @@ def cell_index(rows: int, cols: int, mirror_rows: Sequence[int] | None,
 def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: CellCounts,
                 add: np.ndarray, cells: Sequence[tuple[int, int]],
                 keepers: Sequence[AgentPayload], kickers: Sequence[AgentPayload],
-                backend: Backend | None, progress: bool | None) -> None:
+                backend: Backend | None, progress: bool | None, engine: str) -> None:
     todo = [k for k in range(len(cells)) if add[k] > 0]
     # each cell's seed from the rounds it has played (cell_counts: what an uninterrupted
     # measurement gives it, in a grid that grew too)
@@ -150,7 +150,7 @@ def _play_round(env_kwargs: Mapping[str, Any], name: str, seed: int, tally: Cell
                              kickers[cells[k][1]].label, int(tally.played[k]))) for k in todo]
     with tqdm(total=int(add.sum()), desc=f"{name} round {tally.rounds + 1}", unit="trial",
               disable=None if progress else True, leave=False) as bar:
-        counts = play_cells(env_kwargs, plan, backend, bar.update)
+        counts = play_cells(env_kwargs, plan, backend, bar.update, engine)
     for k, c in zip(todo, counts, strict=True):
         tally.n[k] += c.trials
         tally.saves[k] += c.saves
@@ -163,12 +163,13 @@ def measure_game_value(env_kwargs: Mapping[str, Any], name: str, *, seed: int = 
                        half_width: float = 0.015, pilot: int = 300, max_trials: int = 20000,
                        max_rounds: int = 4, mirror: bool = True, family: str = "hold",
                        draws: int = 1000, backend: Backend | None = None,
-                       store: str | Path | None = None, progress: bool | None = None
-                       ) -> GameValue:
+                       store: str | Path | None = None, progress: bool | None = None,
+                       engine: str = DEFAULT_ENGINE) -> GameValue:
     """``V_grid`` of the game ``env_kwargs`` (named ``name`` in seeds and tables): the plan grid
     against every pure shot (or timed strategy, :func:`kicker_payloads`), each cell to a 95%
     half-width of ``half_width`` (or ``max_trials``), solved, with a ``draws``-fold bootstrap
-    interval."""
+    interval.  The cells play on ``engine`` (the batched one by default: the same counts as the
+    AEC env's, trial for trial, ``tests/test_batch_match.py``)."""
     env = raw_env(**dict(env_kwargs))
     keepers, kickers = plan_payloads(env, family), kicker_payloads(env)
     mirrors = mirror_indices(env, keepers, kickers) if mirror else (None, None)
@@ -191,7 +192,7 @@ def measure_game_value(env_kwargs: Mapping[str, Any], name: str, *, seed: int = 
         if not add.any():
             break
         _play_round(env_kwargs, name, seed, tally, add, cells, keepers, kickers, backend,
-                    progress)
+                    progress, engine)
     return solve_game(name, dict(env_kwargs), [k.label for k in keepers],
                       [k.label for k in kickers], tally.n, tally.saves, tally.misses, index,
                       half_width=half_width, seed=seed,

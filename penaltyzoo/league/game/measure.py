@@ -16,7 +16,11 @@ from typing import Any
 from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.league.workers.backends import Backend, SerialBackend
-from penaltyzoo.league.workers.tasks import AgentPayload, MatchPlan, Task, run_task
+from penaltyzoo.league.workers.tasks import ENGINES, AgentPayload, MatchPlan, Task, run_task
+
+# measurements play their frozen matches on the batched engine unless told otherwise: the same
+# outcomes as the AEC env for scripted players (penaltyzoo.play.batch_match), ~10x sooner
+DEFAULT_ENGINE = "batched"
 
 
 @dataclass(frozen=True)
@@ -55,18 +59,22 @@ def _chunks(items: Sequence[Any], size: int) -> list[Sequence[Any]]:
 
 
 def play_cells(env_kwargs: Mapping[str, Any], cells: Sequence[Cell], backend: Backend | None,
-               tick: Callable[[int], None] | None = None) -> list[Counts]:
+               tick: Callable[[int], None] | None = None, engine: str = DEFAULT_ENGINE
+               ) -> list[Counts]:
     """Every cell's counts, in the order of ``cells``: one evaluation task a cell, on
-    ``backend`` (serial when None).  ``tick(trials)`` after each batch of tasks (a progress
-    bar's update).
+    ``backend`` (serial when None), its matches played on ``engine`` (one of
+    :data:`~penaltyzoo.league.workers.tasks.ENGINES`).  ``tick(trials)`` after each batch of
+    tasks (a progress bar's update).
 
     A task a cell, not a task a keeper with all its cells: a keeper's row of 15-26 cells was one
     long task, and the last batch left a worker idle behind it.  The counts are the same either
     way: a frozen keeper is reseeded for every match from the match's seed."""
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; valid engines: {', '.join(ENGINES)}")
     backend = backend or SerialBackend()
     tasks = [Task(f"measure/{cell.keeper.label}/{cell.kicker.label}", dict(env_kwargs), "keeper",
-                  cell.keeper, False, (MatchPlan(0, cell.kicker, cell.seed, cell.trials),))
-             for cell in cells]
+                  cell.keeper, False, (MatchPlan(0, cell.kicker, cell.seed, cell.trials),),
+                  engine) for cell in cells]
     out: list[Counts] = []
     # batches of a few tasks per worker, so that progress shows and the workers stay busy
     for batch in _chunks(tasks, max(1, CELLS_PER_WORKER * backend.workers)):

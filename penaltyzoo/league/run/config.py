@@ -34,6 +34,7 @@ from penaltyzoo.core.toml import read_toml
 from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, scenario_env
 from penaltyzoo.league.run.meta_strategy import META_STRATEGIES
 from penaltyzoo.league.workers.backends import BACKENDS, DEFAULT_TASK_TIMEOUT
+from penaltyzoo.league.workers.tasks import ENGINES
 from penaltyzoo.play.agent import build_agent
 from penaltyzoo.train.config import (
     RUN_NAME_PATTERN,
@@ -166,6 +167,9 @@ class Run(_Strict):
     summary_every: StrictInt = Field(1, ge=1)           # generations between printed summaries
     flush_every: StrictInt = Field(2000, ge=1)          # trial records between Parquet parts
     tensorboard: StrictBool = True                      # curves in RUN_DIR/tensorboard
+    # where evaluation matches play: the AEC env (the reference the goldens pin, bit for bit)
+    # or the batched engine (the same outcomes for scripted players, floats to 1e-9 m; ~10x)
+    engine: Literal[ENGINES] = "scalar"  # type: ignore[valid-type]
 
 
 class Report(_Strict):

@@ -127,5 +127,6 @@ class Planner:
             ids[index] = (keeper, kicker)
             index += 1
             tasks.append(Task(f"{phase}/eval/{keeper}/{kicker}", self.env_kwargs, "keeper",
-                              self.payload(by_name[keeper]), False, (plan,)))
+                              self.payload(by_name[keeper]), False, (plan,),
+                              self.cfg.run.engine))
         return tasks

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import tempfile
 import traceback
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,9 +27,16 @@ import numpy as np
 
 from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
+from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import Agent, build_agent
+from penaltyzoo.play.batch_match import batch_player, play_batch
 from penaltyzoo.play.match import Match
+
+# where a task's matches are played: the AEC env, trial by trial (the reference), or the batched
+# engine (an evaluation task's matches, many trials at once: play.batch_match)
+ENGINES = ("scalar", "batched")
+BATCH = 4096                     # games the batched engine steps together
 
 
 @dataclass(frozen=True)
@@ -65,6 +72,7 @@ class Task:
     agent: AgentPayload
     learn: bool
     matches: tuple[MatchPlan, ...]
+    engine: str = "scalar"     # one of ENGINES; a learning task plays on the scalar path
 
     def describe(self) -> str:
         """The task and its players, for errors."""
@@ -200,12 +208,64 @@ def _check_first_shot(payload: AgentPayload, env: raw_env, where: _Where) -> Non
 
 
 def run_task(task: Task) -> TaskResult:
-    """Play the task's matches in order; the worker's entry point."""
+    """Play the task's matches in order; the worker's entry point.  An evaluation task with
+    ``engine = "batched"`` plays on the batched engine (:func:`plays_batched`), any other on
+    the AEC env."""
+    if task.engine not in ENGINES:
+        raise ValueError(f"unknown engine {task.engine!r}; valid engines: {', '.join(ENGINES)}")
     where = _Where(task)
     try:
+        if plays_batched(task):
+            return _play_batched(task, where)
         return _play_task(task, where)
     except Exception as err:
         raise where.error(err) from err
+
+
+def plays_batched(task: Task) -> bool:
+    """Whether ``task`` plays on the batched engine: an evaluation (nobody learns) asked to, in
+    a game the batched engine plays (a kicker that may wait plays on the AEC env)."""
+    return (task.engine == "batched" and not task.learn
+            and not task.env.get("kicker_may_wait", False))
+
+
+def _copies(payload: AgentPayload, role: str, env: raw_env, seed: int
+            ) -> Callable[[int], Agent]:
+    """The maker of per-game copies of a player that cannot act in batch
+    (:class:`~penaltyzoo.play.batch_match.PerGameCopies`), each with a seed of its own."""
+    return lambda j: build(payload, role, env, frozen=True,
+                           seed=derive_seed(seed, "copy", role, j))
+
+
+def _play_batched(task: Task, where: _Where) -> TaskResult:
+    """:func:`_play_task` of an evaluation task on the batched engine: the same players, seeds
+    and rows (:mod:`penaltyzoo.play.batch_match` says how close)."""
+    games = BatchedPenalty(max(1, min(BATCH, max(m.trials for m in task.matches))),
+                           **dict(task.env))
+    env = games.game
+    other = "kicker" if task.role == "keeper" else "keeper"
+    where.doing = f"building {task.agent.describe(task.role)}"
+    agent = build(task.agent, task.role, env, frozen=True)
+    where.player(agent, task.agent, task.role)
+    kickers = [task.agent] if task.role == "kicker" else [m.opponent for m in task.matches]
+    for payload in {p.label: p for p in kickers}.values():
+        _check_first_shot(payload, env, where)
+    results = []
+    for plan in task.matches:
+        where.doing = f"building {plan.opponent.describe(other)} for match {plan.index}"
+        opponent = build(plan.opponent, other, env, frozen=True, seed=plan.seed)
+        where.player(opponent, plan.opponent, other)
+        reseed(agent, derive_seed(plan.seed, "agent"))
+        players = {task.role: (agent, task.agent), other: (opponent, plan.opponent)}
+        keeper, kicker = (batch_player(players[r][0], _copies(players[r][1], r, env, plan.seed),
+                                       r) for r in ("keeper", "kicker"))
+        where.doing = f"match {plan.index}, {plan.trials} trials on the batched engine"
+        rows = play_batch(games, keeper, kicker,
+                          [trial_seed(plan.seed, t) for t in range(plan.trials)])
+        results.append(MatchResult(plan.index, players["keeper"][1].label,
+                                   players["kicker"][1].label, rows))
+    env.close()
+    return TaskResult(task.task_id, results)
 
 
 def _play_task(task: Task, where: _Where) -> TaskResult:
