@@ -42,8 +42,9 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.observations import SignedPermutation
 
 __all__ = [
-    "REQUIRED_METHODS", "ROLES", "Agent", "AgentContext", "BaseAgent", "agent_context",
-    "atomic_write_text", "build_agent", "corrupt_checkpoint", "make_agent", "read_json_checkpoint",
+    "REQUIRED_METHODS", "ROLES", "Agent", "AgentContext", "BaseAgent", "Factories",
+    "agent_context", "atomic_write_text", "build_agent", "corrupt_checkpoint", "instantiate",
+    "make_agent", "read_json_checkpoint",
     "agent_registry", "player_env", "register", "registered_names", "resolve",
 ]
 
@@ -252,11 +253,18 @@ def player_env(spec: str, role: str, **kwargs: Any) -> dict[str, Any] | None:
 
 def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:
     """Build the agent a spec names, with keyword arguments, and check it keeps the protocol."""
-    factory = resolve(spec, role)      # a class with the protocol's methods, or an error
+    return instantiate(resolve(spec, role), spec, role, kwargs)
+
+
+def instantiate(factory: Callable[..., Any], spec: str, role: str, kwargs: Mapping[str, Any]
+                ) -> Agent:
+    """:func:`make_agent` from the factory ``spec`` resolves to (a class with the protocol's
+    methods, as :func:`resolve` returns it)."""
     try:
         agent = factory(**kwargs)
     except TypeError as err:
-        raise ValueError(f"{role} spec {spec!r}: bad keyword arguments {kwargs}: {err}") from err
+        raise ValueError(f"{role} spec {spec!r}: bad keyword arguments {dict(kwargs)}: {err}"
+                         ) from err
     if not isinstance(agent, Agent):
         missing = [m for m in REQUIRED_METHODS if not callable(getattr(agent, m, None))]
         raise TypeError(
@@ -264,6 +272,21 @@ def make_agent(spec: str, role: str, **kwargs: Any) -> Agent:
             f"the agent protocol (missing {', '.join(missing) or 'name'})"
         )
     return agent
+
+
+class Factories:
+    """:func:`resolve`, remembered for one job: a batch of evaluations builds the same few
+    players many times, and each resolve of an installed player reads every installed
+    package's entry points (tens of milliseconds)."""
+
+    def __init__(self) -> None:
+        self.found: dict[tuple[str, str], Callable[..., Any]] = {}
+
+    def __call__(self, spec: str, role: str) -> Callable[..., Any]:
+        key = (spec, role)
+        if key not in self.found:
+            self.found[key] = resolve(spec, role)
+        return self.found[key]
 
 
 def agent_context(env: AECEnv, role: str, seed: int = 0) -> AgentContext:

@@ -28,6 +28,7 @@ their own generators: the same distribution, other draws.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -37,7 +38,7 @@ from penaltyzoo.envs.infos import start_info
 from penaltyzoo.play.agent import Agent
 from penaltyzoo.play.batch_acting import acts_in_batch, row_info, shoots_in_batch
 
-__all__ = ["PerGameCopies", "batch_player", "play_batch"]
+__all__ = ["Pairing", "PerGameCopies", "batch_player", "play_batch", "play_matches"]
 
 Infos = Mapping[str, np.ndarray]
 
@@ -78,56 +79,106 @@ def _act(player: Agent | PerGameCopies, rows: np.ndarray, observations: np.ndarr
     return player.act_batch(observations, infos)
 
 
-def _kicks(game: BatchedPenalty, kicker: Agent | PerGameCopies, m: int) -> np.ndarray:
-    """The shots of games 0..m-1, in the kicker space's dtype, a valid filler after them."""
-    space = game.kicker_space
-    out = np.zeros((game.n,) + space.shape, space.dtype)
-    observations = None if shoots_in_batch(kicker) else game.kicker_observations()[:m]
+@dataclass(frozen=True)
+class Pairing:
+    """One match for :func:`play_matches`: its two players (:func:`batch_player`) and one seed
+    a trial."""
+
+    keeper: Agent | PerGameCopies
+    kicker: Agent | PerGameCopies
+    seeds: Sequence[int]
+
+
+# a match's share of a chunk: (match index, its first trial, the row it starts at, rows)
+Piece = tuple[int, int, int, int]
+
+
+def _kicks(game: BatchedPenalty, kicker: Agent | PerGameCopies, rows: range) -> np.ndarray:
+    """The shots of the games ``rows`` (in the kicker space's dtype)."""
+    space, m = game.kicker_space, len(rows)
+    observations = None if shoots_in_batch(kicker) else game.kicker_observations()[rows.start:
+                                                                                   rows.stop]
     if isinstance(kicker, PerGameCopies):
-        shots = [kicker.copy(j).act(observations[j], start_info(game.sim.state(j)))
-                 for j in range(m)]
+        shots = [kicker.copy(j).act(observations[k], start_info(game.sim.state(j)))
+                 for k, j in enumerate(rows)]
     elif shoots_in_batch(kicker):
         shots = kicker.shots(m)
     else:
-        shots = kicker.act_batch(observations, {k: v[:m] for k, v in game.infos("kicker").items()})
-    out[:m] = np.asarray(shots, space.dtype).reshape((m,) + space.shape)
-    out[m:] = out[0]
-    return out
+        infos = {k: v[rows.start:rows.stop] for k, v in game.infos("kicker").items()}
+        shots = kicker.act_batch(observations, infos)
+    return np.asarray(shots, space.dtype).reshape((m,) + space.shape)
 
 
-def _play_chunk(game: BatchedPenalty, keeper: Agent | PerGameCopies,
-                kicker: Agent | PerGameCopies, seeds: Sequence[int]) -> list[dict[str, Any]]:
-    m, n = len(seeds), game.n
-    mask = np.zeros(n, np.bool_)
-    mask[:m] = True
-    game.reset([int(s) for s in seeds] + [None] * (n - m), mask)
-    game.kick(_kicks(game, kicker, m), mask)
+def _keepers_step(game: BatchedPenalty, matches: Sequence[Pairing], pieces: Sequence[Piece],
+                  live: np.ndarray, actions: np.ndarray) -> None:
+    """Every live game's keeper acts (each match's on its own rows), and the games step."""
+    observations, infos = game.keeper_observations(), game.infos("keeper")
     space = game.keeper_space
-    actions = np.zeros((n,) + space.shape, space.dtype)
+    for i, _, row, m in pieces:
+        rows = row + np.flatnonzero(live[row:row + m])
+        if len(rows):
+            chosen = _act(matches[i].keeper, rows, observations[rows],
+                          {k: v[rows] for k, v in infos.items()})
+            actions[rows] = np.asarray(chosen, space.dtype).reshape((len(rows),) + space.shape)
+    game.keeper_step(actions, live)
+
+
+def _end_trials(player: Agent | PerGameCopies, rows: range,
+                records: Sequence[Mapping[str, Any]]) -> None:
+    for j, record in zip(rows, records, strict=True):
+        (player.copy(j) if isinstance(player, PerGameCopies) else player).end_trial(record)
+
+
+def _play_chunk(game: BatchedPenalty, matches: Sequence[Pairing], pieces: Sequence[Piece],
+                out: list[list[dict[str, Any]]]) -> None:
+    """The trials ``pieces`` name, together: reset, kicked, played to the end, recorded."""
+    n = game.n
+    seeds: list[int | None] = [None] * n
+    mask = np.zeros(n, np.bool_)
+    shots = np.zeros((n,) + game.kicker_space.shape, game.kicker_space.dtype)
+    for i, first, row, m in pieces:
+        seeds[row:row + m] = [int(s) for s in matches[i].seeds[first:first + m]]
+        mask[row:row + m] = True
+    game.reset(seeds, mask)
+    for i, _, row, m in pieces:
+        shots[row:row + m] = _kicks(game, matches[i].kicker, range(row, row + m))
+    shots[~mask] = shots[np.flatnonzero(mask)[0]]
+    game.kick(shots, mask)
+    actions = np.zeros((n,) + game.keeper_space.shape, game.keeper_space.dtype)
     live = mask & ~game.sim.done
     while live.any():
-        rows = np.flatnonzero(live)
-        infos = {k: v[rows] for k, v in game.infos("keeper").items()}
-        chosen = _act(keeper, rows, game.keeper_observations()[rows], infos)
-        actions[rows] = np.asarray(chosen, space.dtype).reshape((len(rows),) + space.shape)
-        game.keeper_step(actions, live)
+        _keepers_step(game, matches, pieces, live, actions)
         live &= ~game.sim.done
-    records = [{"seed": int(seeds[i]), **game.record(i)} for i in range(m)]
-    for player in (keeper, kicker):
-        if isinstance(player, PerGameCopies):
-            player.end_trials(records)
-        else:
-            for record in records:
-                player.end_trial(record)
-    return records
+    for i, _, row, m in pieces:
+        records = [{"seed": seeds[j], **game.record(j)} for j in range(row, row + m)]
+        out[i] += records
+        _end_trials(matches[i].keeper, range(row, row + m), records)
+        _end_trials(matches[i].kicker, range(row, row + m), records)
+
+
+def play_matches(game: BatchedPenalty, matches: Sequence[Pairing]) -> list[list[dict[str, Any]]]:
+    """Every match's trials (reset as ``raw_env.reset(seed=...)``), packed ``game.n`` games at
+    a time whatever match they belong to: each match's records, each with its ``seed``, in the
+    order of its seeds (the rows a league task's match returns).  A match's trials are played
+    in order across chunks, so its players draw as one trial after another would."""
+    out: list[list[dict[str, Any]]] = [[] for _ in matches]
+    pieces: list[Piece] = []
+    fill = 0
+    for i, match in enumerate(matches):
+        first = 0
+        while first < len(match.seeds):
+            m = min(len(match.seeds) - first, game.n - fill)
+            pieces.append((i, first, fill, m))
+            first, fill = first + m, fill + m
+            if fill == game.n:
+                _play_chunk(game, matches, pieces, out)
+                pieces, fill = [], 0
+    if pieces:
+        _play_chunk(game, matches, pieces, out)
+    return out
 
 
 def play_batch(game: BatchedPenalty, keeper: Agent | PerGameCopies,
                kicker: Agent | PerGameCopies, seeds: Sequence[int]) -> list[dict[str, Any]]:
-    """One trial a seed (reset as ``raw_env.reset(seed=...)``), ``game.n`` at a time, between
-    two frozen players (:func:`batch_player`): each trial's record with its ``seed``, in the
-    order of ``seeds`` (the rows a league task's match returns)."""
-    records: list[dict[str, Any]] = []
-    for start in range(0, len(seeds), game.n):
-        records += _play_chunk(game, keeper, kicker, seeds[start:start + game.n])
-    return records
+    """:func:`play_matches` of one match."""
+    return play_matches(game, [Pairing(keeper, kicker, seeds)])[0]

@@ -16,7 +16,17 @@ from typing import Any
 from penaltyzoo.core.outcomes import MISSES
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.league.workers.backends import Backend, SerialBackend
-from penaltyzoo.league.workers.tasks import ENGINES, AgentPayload, MatchPlan, Task, run_task
+from penaltyzoo.league.workers.tasks import (
+    BATCH,
+    ENGINES,
+    AgentPayload,
+    MatchPlan,
+    Task,
+    TaskResult,
+    plays_batched,
+    run_evaluations,
+    run_task,
+)
 
 # measurements play their frozen matches on the batched engine unless told otherwise: the same
 # outcomes as the AEC env for scripted players (penaltyzoo.play.batch_match), ~10x sooner
@@ -40,15 +50,24 @@ class Counts:
     misses: int        # wide, over the line outside the posts, or off a post
 
 
-def count_task(task: Task) -> list[Counts]:
-    """A worker: the task's matches as counts, in match order."""
-    result = run_task(task)
+def _counts(result: TaskResult) -> list[Counts]:
     out = []
     for match in sorted(result.matches, key=lambda m: m.index):
         rows = match.rows
         out.append(Counts(len(rows), sum(r["outcome"] != "goal" for r in rows),
                           sum(r["outcome"] in MISSES for r in rows)))
     return out
+
+
+def count_task(task: Task) -> list[Counts]:
+    """A worker: the task's matches as counts, in match order."""
+    return _counts(run_task(task))
+
+
+def count_tasks(tasks: Sequence[Task]) -> list[Counts]:
+    """A worker: evaluation tasks played together on the batched engine
+    (:func:`~penaltyzoo.league.workers.tasks.run_evaluations`), as counts, task after task."""
+    return [c for result in run_evaluations(tasks) for c in _counts(result)]
 
 
 CELLS_PER_WORKER = 4   # tasks a worker takes between two progress updates
@@ -75,10 +94,43 @@ def play_cells(env_kwargs: Mapping[str, Any], cells: Sequence[Cell], backend: Ba
     tasks = [Task(f"measure/{cell.keeper.label}/{cell.kicker.label}", dict(env_kwargs), "keeper",
                   cell.keeper, False, (MatchPlan(0, cell.kicker, cell.seed, cell.trials),),
                   engine) for cell in cells]
+    if tasks and all(plays_batched(t) for t in tasks):
+        return _play_grouped(tasks, backend, tick)
     out: list[Counts] = []
     # batches of a few tasks per worker, so that progress shows and the workers stay busy
     for batch in _chunks(tasks, max(1, CELLS_PER_WORKER * backend.workers)):
         for counts in backend.map(count_task, batch):
+            out.extend(counts)
+            if tick is not None:
+                tick(sum(c.trials for c in counts))
+    return out
+
+
+def _groups(tasks: Sequence[Task], workers: int) -> list[list[Task]]:
+    """Consecutive tasks packed into groups of at most a batch's trials (and at least as many
+    groups as workers, where the tasks allow)."""
+    total = sum(t.matches[0].trials for t in tasks)
+    # big enough to fill the engine's batch, small enough that progress shows and the
+    # workers share the work
+    size = min(BATCH, max(BATCH // 2, -(-total // (CELLS_PER_WORKER * workers))))
+    groups: list[list[Task]] = [[]]
+    fill = 0
+    for task in tasks:
+        if groups[-1] and fill + task.matches[0].trials > size:
+            groups.append([])
+            fill = 0
+        groups[-1].append(task)
+        fill += task.matches[0].trials
+    return groups
+
+
+def _play_grouped(tasks: Sequence[Task], backend: Backend,
+                  tick: Callable[[int], None] | None) -> list[Counts]:
+    """:func:`play_cells` on the batched engine: the cells in groups of a batch's trials."""
+    out: list[Counts] = []
+    groups = _groups(tasks, backend.workers)
+    for batch in _chunks(groups, max(1, backend.workers)):
+        for counts in backend.map(count_tasks, batch):
             out.extend(counts)
             if tick is not None:
                 tick(sum(c.trials for c in counts))

@@ -58,6 +58,7 @@ from penaltyzoo.league.run.results import Results, take_snapshots
 from penaltyzoo.league.run.state import CheckpointStore, initial_state, read_state
 from penaltyzoo.league.run.state_schema import LeagueStateSchema, Stage
 from penaltyzoo.league.workers.backends import Backend, make_backend
+from penaltyzoo.league.workers.task_groups import map_tasks
 from penaltyzoo.league.workers.tasks import AgentPayload, Task, run_task
 from penaltyzoo.play.agent import resolve
 from penaltyzoo.play.records import RecordWriter, truncate_records
@@ -256,7 +257,7 @@ class League:
         tasks, ids = self.planner.generation(self.state, g)
         self._note_training_mixtures(g)
         t1 = time.perf_counter()
-        results = backend.map(run_task, tasks)
+        results = map_tasks(backend, tasks)
         t2 = time.perf_counter()
         shares: dict[str, list[int]] = {}
         owners = list(self.state.learners)      # the first tasks are the learners', in order
@@ -297,7 +298,7 @@ class League:
         phase = FINAL_PHASE if not done else f"{FINAL_PHASE}-{done + 1}"
         tasks: list[Task] = self.planner.evaluations(self.state, phase, 0, ids)
         t1 = time.perf_counter()
-        results = backend.map(run_task, tasks)
+        results = map_tasks(backend, tasks)
         t2 = time.perf_counter()
         for task, result in zip(tasks, results, strict=True):
             self.results.apply(task, result, phase, state.generation, ids)

@@ -16,9 +16,10 @@ member), the match and the trial, and the league's own name of the checkpoint.
 
 from __future__ import annotations
 
+import copy
 import tempfile
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -29,8 +30,8 @@ from penaltyzoo.core.seeds import derive_seed, trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.play.action_check import check_kicker_action
-from penaltyzoo.play.agent import Agent, build_agent
-from penaltyzoo.play.batch_match import batch_player, play_batch
+from penaltyzoo.play.agent import Agent, Factories, agent_context, build_agent, instantiate
+from penaltyzoo.play.batch_match import Pairing, batch_player, play_matches
 from penaltyzoo.play.match import Match
 
 # where a task's matches are played: the AEC env, trial by trial (the reference), or the batched
@@ -157,14 +158,18 @@ def reseed(agent: Agent, seed: int) -> None:
 
 
 def build(payload: AgentPayload, role: str, env: raw_env, frozen: bool,
-          seed: int | None = None) -> Agent:
+          seed: int | None = None, factories: Factories | None = None) -> Agent:
     """The agent a payload describes, set up against ``env``, its checkpoint loaded; a frozen
     agent is put in evaluation mode and, with ``seed``, reseeded.  A frozen agent without a
     checkpoint (a scripted entry) is set up with ``seed`` itself, so generators it keeps inside
     (a mixture kicker's members) are fresh for every match too."""
     setup_seed = seed if frozen and seed is not None and payload.checkpoint is None else (
         payload.setup_seed)
-    agent = build_agent(payload.spec, role, env, setup_seed, **dict(payload.args))
+    if factories is None:
+        agent = build_agent(payload.spec, role, env, setup_seed, **dict(payload.args))
+    else:                      # the same agent, its spec resolved once for the whole job
+        agent = instantiate(factories(payload.spec, role), payload.spec, role, payload.args)
+        agent.setup(agent_context(env, role, setup_seed))
     if payload.checkpoint is not None:
         load_bytes(agent, payload.checkpoint, payload.checkpoint_name)
     agent.train(not frozen)
@@ -197,12 +202,13 @@ class _Where:
                          f"({self.doing})")
 
 
-def _check_first_shot(payload: AgentPayload, env: raw_env, where: _Where) -> None:
+def _check_first_shot(payload: AgentPayload, env: raw_env, where: _Where,
+                      factories: Factories | None = None) -> None:
     """A kicker's first shot against the env's action set, before any trial counts, on a copy
     (the kicker that plays keeps its draws).  Here in the worker, not at config load: a
     plug-in's code runs only where its hang, exit or exception is contained and named."""
     where.doing = f"checking the first shot of {payload.describe('kicker')}, before trial 0"
-    copy = build(payload, "kicker", env, frozen=True, seed=0)
+    copy = build(payload, "kicker", env, frozen=True, seed=0, factories=factories)
     where.player(copy, payload, "kicker")
     check_kicker_action(copy, env)
 
@@ -213,10 +219,10 @@ def run_task(task: Task) -> TaskResult:
     the AEC env."""
     if task.engine not in ENGINES:
         raise ValueError(f"unknown engine {task.engine!r}; valid engines: {', '.join(ENGINES)}")
+    if plays_batched(task):
+        return run_evaluations([task])[0]
     where = _Where(task)
     try:
-        if plays_batched(task):
-            return _play_batched(task, where)
         return _play_task(task, where)
     except Exception as err:
         raise where.error(err) from err
@@ -229,43 +235,92 @@ def plays_batched(task: Task) -> bool:
             and not task.env.get("kicker_may_wait", False))
 
 
-def _copies(payload: AgentPayload, role: str, env: raw_env, seed: int
-            ) -> Callable[[int], Agent]:
-    """The maker of per-game copies of a player that cannot act in batch
-    (:class:`~penaltyzoo.play.batch_match.PerGameCopies`), each with a seed of its own."""
-    return lambda j: build(payload, role, env, frozen=True,
-                           seed=derive_seed(seed, "copy", role, j))
+class _Frozen:
+    """The frozen players of one :func:`run_evaluations`: a player with a checkpoint is built
+    (and loaded) once, and each match or game plays a shallow copy of it with a generator of
+    its own (what :func:`build` and :func:`reseed` give it, without loading it again); a
+    scripted player is built afresh, its setup seeded."""
+
+    def __init__(self, env: raw_env) -> None:
+        self.env, self.factories = env, Factories()
+        self.loaded: dict[tuple[Any, ...], Agent] = {}
+
+    def __call__(self, payload: AgentPayload, role: str, seed: int | None) -> Agent:
+        if payload.checkpoint is None:
+            return build(payload, role, self.env, True, seed, self.factories)
+        key = (role, payload.label, payload.spec, repr(sorted(payload.args.items())),
+               payload.checkpoint)
+        if key not in self.loaded:
+            self.loaded[key] = build(payload, role, self.env, True, None, self.factories)
+        clone = copy.copy(self.loaded[key])
+        if seed is not None:
+            clone.rng = np.random.default_rng(seed)
+        return clone
+
+    def copies(self, payload: AgentPayload, role: str, seed: int) -> Callable[[int], Agent]:
+        """The maker of per-game copies of a player that cannot act in batch
+        (:class:`~penaltyzoo.play.batch_match.PerGameCopies`), each with a seed of its own."""
+        return lambda j: self(payload, role, derive_seed(seed, "copy", role, j))
 
 
-def _play_batched(task: Task, where: _Where) -> TaskResult:
-    """:func:`_play_task` of an evaluation task on the batched engine: the same players, seeds
-    and rows (:mod:`penaltyzoo.play.batch_match` says how close)."""
-    games = BatchedPenalty(max(1, min(BATCH, max(m.trials for m in task.matches))),
-                           **dict(task.env))
-    env = games.game
+def _pairings(task: Task, frozen: _Frozen, where: _Where) -> list[tuple[Pairing, MatchResult]]:
+    """The task's matches as the batched engine plays them (the players of
+    :func:`_play_task`, the task's agent reseeded for every match), each with its result,
+    whose rows are still to come."""
     other = "kicker" if task.role == "keeper" else "keeper"
-    where.doing = f"building {task.agent.describe(task.role)}"
-    agent = build(task.agent, task.role, env, frozen=True)
-    where.player(agent, task.agent, task.role)
     kickers = [task.agent] if task.role == "kicker" else [m.opponent for m in task.matches]
     for payload in {p.label: p for p in kickers}.values():
-        _check_first_shot(payload, env, where)
-    results = []
+        _check_first_shot(payload, frozen.env, where, frozen.factories)
+    out = []
     for plan in task.matches:
-        where.doing = f"building {plan.opponent.describe(other)} for match {plan.index}"
-        opponent = build(plan.opponent, other, env, frozen=True, seed=plan.seed)
-        where.player(opponent, plan.opponent, other)
-        reseed(agent, derive_seed(plan.seed, "agent"))
+        where.doing = f"building the players of match {plan.index}"
+        seed = derive_seed(plan.seed, "agent")
+        agent = frozen(task.agent, task.role, seed if task.agent.checkpoint else None)
+        if task.agent.checkpoint is None:         # set up from its own seed, then reseeded
+            reseed(agent, seed)
+        opponent = frozen(plan.opponent, other, plan.seed)
         players = {task.role: (agent, task.agent), other: (opponent, plan.opponent)}
-        keeper, kicker = (batch_player(players[r][0], _copies(players[r][1], r, env, plan.seed),
-                                       r) for r in ("keeper", "kicker"))
-        where.doing = f"match {plan.index}, {plan.trials} trials on the batched engine"
-        rows = play_batch(games, keeper, kicker,
-                          [trial_seed(plan.seed, t) for t in range(plan.trials)])
-        results.append(MatchResult(plan.index, players["keeper"][1].label,
-                                   players["kicker"][1].label, rows))
-    env.close()
-    return TaskResult(task.task_id, results)
+        for role, (player, payload) in players.items():
+            where.player(player, payload, role)
+        keeper, kicker = (batch_player(players[r][0],
+                                       frozen.copies(players[r][1], r, plan.seed), r)
+                          for r in ("keeper", "kicker"))
+        seeds = [trial_seed(plan.seed, t) for t in range(plan.trials)]
+        out.append((Pairing(keeper, kicker, seeds),
+                    MatchResult(plan.index, players["keeper"][1].label,
+                                players["kicker"][1].label, [])))
+    return out
+
+
+def run_evaluations(tasks: Sequence[Task]) -> list[TaskResult]:
+    """Evaluation tasks of one game (:func:`plays_batched`) played together on the batched
+    engine, their trials packed into one batch (:func:`~penaltyzoo.play.batch_match.
+    play_matches`): each task's result, as :func:`run_task` gives it, in task order.  A worker's
+    entry point: a league's evaluations in a few large batches rather than many small ones."""
+    if not tasks or any(not plays_batched(t) or t.env != tasks[0].env for t in tasks):
+        raise ValueError("run_evaluations takes evaluation tasks with engine 'batched', all in "
+                         "one game")
+    total = sum(m.trials for t in tasks for m in t.matches)
+    games = BatchedPenalty(max(1, min(BATCH, total)), **dict(tasks[0].env))
+    frozen, matches, places = _Frozen(games.game), [], []
+    for task in tasks:
+        where = _Where(task)
+        try:
+            matches.append(_pairings(task, frozen, where))
+        except Exception as err:
+            raise where.error(err) from err
+        places.append(where)
+    flat = [pair for task_pairs in matches for pair in task_pairs]
+    try:
+        rows = play_matches(games, [pairing for pairing, _ in flat])
+    except Exception as err:
+        where = places[0] if len(places) == 1 else _Where(tasks[0])
+        where.doing = f"playing {len(tasks)} evaluation tasks on the batched engine"
+        raise where.error(err) from err
+    for (_, result), match_rows in zip(flat, rows, strict=True):
+        result.rows = match_rows
+    games.game.close()
+    return [TaskResult(t.task_id, [r for _, r in m]) for t, m in zip(tasks, matches, strict=True)]
 
 
 def _play_task(task: Task, where: _Where) -> TaskResult:
@@ -306,3 +361,4 @@ def _play_task(task: Task, where: _Where) -> TaskResult:
     frozen = frozen_bytes(agent) if task.learn else None
     env.close()
     return TaskResult(task.task_id, results, checkpoint, stats, frozen)
+
