@@ -185,8 +185,10 @@ class FixedKicker(ScriptedKicker):
         return abs(self.angle)
 
     def shots(self, n: int) -> np.ndarray:
-        """The actions of the next ``n`` trials (see :meth:`SpreadKicker.shots`)."""
-        return self.chosen_shots(n)
+        """The actions of the next ``n`` trials (see :meth:`SpreadKicker.shots`): its one shot,
+        ``n`` times (it draws nothing)."""
+        shot = np.asarray(self.act(None, {}))
+        return np.repeat(shot[None], n, axis=0)
 
 
 class MixtureKicker(BaseAgent):

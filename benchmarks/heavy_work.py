@@ -4,9 +4,11 @@ Two workloads, each played on both engines in one run (``scalar``: the AEC env, 
 as before; ``batched``: ``penaltyzoo.play.batch_match``), serial, with the same seeds, and
 checked to give the same counts:
 
-a. game value: cells of ``penaltyzoo game-value``'s grid in ``contested`` (run-up plans then the
-   oracle, against the pure shots) through ``league.game.measure.play_cells``, at the pilot's
-   trials a cell and at a later round's;
+a. game value: ``penaltyzoo game-value``'s measurement of ``contested`` end to end
+   (``measure_game_value``: the whole grid of run-up plans then the oracle against the pure
+   shots, its rounds until every cell's half-width is ``--half-width`` or it has
+   ``--max-trials``; checked to give the same counts and value), and cells of its grid through
+   ``league.game.measure.play_cells`` at the pilot's trials a cell and at a later round's;
 b. league evaluation: the evaluation tasks of a league generation (``league-small``'s entries:
    the oracle and a frozen DQN keeper against the spread kicker, a frozen bandit kicker and every
    pure shot, its ``eval_trials`` a pair), as the league's coordinator maps them
@@ -14,7 +16,7 @@ b. league evaluation: the evaluation tasks of a league generation (``league-smal
 
 Each figure is trials per second; the ratio is batched over scalar, measured in the same run.
 
-    python benchmarks/heavy_work.py --cells 12 --pilot 300 --round 2000
+    python benchmarks/heavy_work.py --cells 24 --pilot 300 --round 2000 --half-width 0.04
 """
 
 from __future__ import annotations
@@ -24,10 +26,12 @@ import os
 import platform
 import time
 
+import numpy as np
+
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
-from penaltyzoo.league.game.game_value import plan_payloads, shot_payloads
+from penaltyzoo.league.game.game_value import measure_game_value, plan_payloads, shot_payloads
 from penaltyzoo.league.game.measure import Cell, play_cells
 from penaltyzoo.league.workers.backends import SerialBackend
 from penaltyzoo.league.workers.task_groups import map_tasks
@@ -90,11 +94,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--pilot", type=int, default=300, help="trials a cell, pilot round")
     parser.add_argument("--round", type=int, default=2000, help="trials a cell, a later round")
     parser.add_argument("--eval-trials", type=int, default=100, help="trials a league pair")
+    parser.add_argument("--half-width", type=float, default=0.04,
+                        help="the end-to-end game value's target half-width (0: skip it)")
+    parser.add_argument("--max-trials", type=int, default=2000,
+                        help="the end-to-end game value's most trials a cell")
     args = parser.parse_args(argv)
     env = scenario_env("contested")
     play_cells(env, game_value_cells(1, 2), None, engine="batched")     # compile / load kernels
     print(f"machine: {platform.processor() or platform.machine()}, load {os.getloadavg()}")
     print(f"{'workload':<28}{'trials':>9}{'scalar/s':>12}{'batched/s':>12}{'ratio':>9}")
+    if args.half_width > 0:
+        seconds, values = {}, {}
+        for engine in ENGINES:
+            seconds[engine], values[engine] = _timed(lambda e=engine: measure_game_value(
+                env, "contested", pilot=args.pilot, half_width=args.half_width,
+                max_trials=args.max_trials, draws=50, engine=e))
+        a, b = values["scalar"], values["batched"]
+        same = bool((a.n == b.n).all() and (a.saves == b.saves).all() and a.value == b.value)
+        played = sum(int(b.n.flat[np.flatnonzero(b.index.ravel() == k)[0]])
+                     for k in np.unique(b.index))          # a mirror pair is one measurement
+        print(_row("game-value (end to end)", played, seconds, same))
     for label, trials in (("pilot", args.pilot), ("round", args.round)):
         cells = game_value_cells(args.cells, trials)
         seconds, counts = {}, {}

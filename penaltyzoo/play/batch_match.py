@@ -109,6 +109,22 @@ def _kicks(game: BatchedPenalty, kicker: Agent | PerGameCopies, rows: range) -> 
     return np.asarray(shots, space.dtype).reshape((m,) + space.shape)
 
 
+class _Rows(Mapping):
+    """The infos of some games, each key sliced when it is read (a scripted keeper reads two)."""
+
+    def __init__(self, infos: Infos, rows: np.ndarray) -> None:
+        self.infos, self.rows = infos, rows
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.infos[key][self.rows]
+
+    def __iter__(self):
+        return iter(self.infos)
+
+    def __len__(self) -> int:
+        return len(self.infos)
+
+
 def _keepers_step(game: BatchedPenalty, matches: Sequence[Pairing], pieces: Sequence[Piece],
                   live: np.ndarray, actions: np.ndarray) -> None:
     """Every live game's keeper acts (each match's on its own rows), and the games step."""
@@ -117,8 +133,7 @@ def _keepers_step(game: BatchedPenalty, matches: Sequence[Pairing], pieces: Sequ
     for i, _, row, m in pieces:
         rows = row + np.flatnonzero(live[row:row + m])
         if len(rows):
-            chosen = _act(matches[i].keeper, rows, observations[rows],
-                          {k: v[rows] for k, v in infos.items()})
+            chosen = _act(matches[i].keeper, rows, observations[rows], _Rows(infos, rows))
             actions[rows] = np.asarray(chosen, space.dtype).reshape((len(rows),) + space.shape)
     game.keeper_step(actions, live)
 

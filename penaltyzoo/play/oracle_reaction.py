@@ -53,8 +53,8 @@ class OracleReaction:
         bx, by, vx, vy, kx, ky, _, kvy = F[:8]
         hold = ky - kvy * self.decay / (1.0 - self.decay)
         coming = vx < 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            line = by + vy * (kx - bx) / np.where(coming, vx, -1.0)
+        # never a division by zero: the ball is coming (vx < 0) or the divisor is -1
+        line = by + vy * (kx - bx) / np.where(coming, vx, -1.0)
         return np.where(coming, line, hold)
 
     def __call__(self, F: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
@@ -63,10 +63,12 @@ class OracleReaction:
         v = np.clip(kvy[None] + self.accel_y[:, None], -self.speed_max, self.speed_max)
         miss = np.abs(ky[None] + v + v * self.decay / (1.0 - self.decay) - target[None])
         tied = miss <= miss.min(axis=0)[None] + _TIE
-        if rng is None:
-            pick = np.argmax(tied, axis=0)
-        else:
-            pick = np.argmax(tied * (1.0 + rng.random(tied.shape)), axis=0)
+        pick = np.argmax(tied, axis=0)
+        if rng is not None:       # a draw among tied dashes only where there is a tie
+            ties = np.flatnonzero(tied.sum(axis=0) > 1)
+            if len(ties):
+                pick[ties] = np.argmax(tied[:, ties] * (1.0 + rng.random((len(tied), len(ties)))),
+                                       axis=0)
         action = self.dash_index[pick]
         if self.catch_index is not None:
             action = np.where(self.catch_is_certain(F), self.catch_index, action)
