@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from penaltyzoo.cli.main import main
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_value import plan_payloads, shot_payloads
@@ -22,6 +23,8 @@ from penaltyzoo.league.workers.tasks import (
     plays_batched,
     run_task,
 )
+from penaltyzoo.play.batch_acting import ENGINES
+from penaltyzoo.play.records import read_records
 
 EXACT = ("seed", "outcome", "shot_angle_deg", "shot_power", "side", "cycles", "touched",
          "hit_post", "truncated", "keeper_steps", "preset")
@@ -106,3 +109,20 @@ def test_learning_tasks_and_waiting_kickers_stay_on_the_scalar_path(contested):
     assert not plays_batched(Task("t", watching, "keeper", oracle, False, plan, "batched"))
     with pytest.raises(ValueError, match="unknown engine 'gpu'; valid engines: scalar, batched"):
         run_task(Task("t", contested, "keeper", oracle, False, plan, "gpu"))
+
+
+def test_eval_on_the_batched_engine_writes_the_scalar_records(tmp_path):
+    # the same command on both engines: the same records, field for field (floats to 1e-9 m)
+    frames = {}
+    for engine in ENGINES:
+        out = tmp_path / engine
+        assert main(["eval", "--scenario", "contested", "--keeper", "plan", "--keeper-arg",
+                     "action=1", "--keeper-arg", "hold=3", "--kicker", "spread", "--trials",
+                     "60", "--seed", "4", "--engine", engine, "--out", str(out),
+                     "--no-progress"]) == 0
+        frames[engine] = read_records(out)
+    scalar, batched = frames["scalar"], frames["batched"]
+    assert list(scalar.columns) == list(batched.columns)
+    _same(scalar.to_dict("records"), batched.to_dict("records"))
+    rest = [c for c in scalar.columns if c not in EXACT + FLOATS]
+    assert scalar[rest].equals(batched[rest])

@@ -10,7 +10,11 @@ import numpy as np
 
 from penaltyzoo.sim.state import SimState
 
-__all__ = ["acts_in_batch", "row_info", "shoots_in_batch"]
+__all__ = ["ENGINES", "acts_in_batch", "row_info", "shoots_in_batch"]
+
+# where frozen players' trials play: the AEC env, trial by trial (the reference), or the batched
+# engine, many trials at once (penaltyzoo.play.batch_match)
+ENGINES = ("scalar", "batched")
 
 
 def acts_in_batch(agent: Any) -> bool:

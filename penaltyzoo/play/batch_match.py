@@ -27,20 +27,25 @@ their own generators: the same distribution, other draws.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from penaltyzoo.core.seeds import derive_seed
+from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.envs.infos import start_info
 from penaltyzoo.play.agent import Agent
 from penaltyzoo.play.batch_acting import acts_in_batch, row_info, shoots_in_batch
 
-__all__ = ["Pairing", "PerGameCopies", "batch_player", "play_batch", "play_matches"]
+__all__ = ["BATCH", "Pairing", "PerGameCopies", "batch_player", "deep_copies", "play_agents",
+           "play_batch", "play_matches"]
 
 Infos = Mapping[str, np.ndarray]
+BATCH = 4096                     # games the batched engine steps together
 
 
 class PerGameCopies:
@@ -197,3 +202,27 @@ def play_batch(game: BatchedPenalty, keeper: Agent | PerGameCopies,
                kicker: Agent | PerGameCopies, seeds: Sequence[int]) -> list[dict[str, Any]]:
     """:func:`play_matches` of one match."""
     return play_matches(game, [Pairing(keeper, kicker, seeds)])[0]
+
+
+def deep_copies(agent: Agent, seed: int) -> Callable[[int], Agent]:
+    """The maker of per-game copies of a built ``agent`` (deep copies, each with a generator
+    seeded from ``seed`` and its game slot), for :func:`batch_player`."""
+
+    def make(j: int) -> Agent:
+        clone = copy.deepcopy(agent)
+        if isinstance(getattr(clone, "rng", None), np.random.Generator):
+            clone.rng = np.random.default_rng(derive_seed(seed, "copy", j))
+        return clone
+
+    return make
+
+
+def play_agents(env: raw_env, keeper: Agent, kicker: Agent, seeds: Sequence[int]
+                ) -> list[dict[str, Any]]:
+    """Two built, frozen players in ``env``'s game on the batched engine, one trial a seed:
+    what ``Match(env, keeper, kicker).play(seed, learn=False)`` records for each seed (with
+    its ``seed``), in order; a player that cannot act in batch plays through deep copies."""
+    games = BatchedPenalty(max(1, min(BATCH, len(seeds))), **env.unwrapped.config)
+    base = int(seeds[0]) if len(seeds) else 0
+    return play_batch(games, batch_player(keeper, deep_copies(keeper, base), "keeper"),
+                      batch_player(kicker, deep_copies(kicker, base + 1), "kicker"), seeds)

@@ -34,8 +34,8 @@ from penaltyzoo.core.toml import read_toml
 from penaltyzoo.envs.scenarios import SCENARIO_REGISTRY, scenario_env
 from penaltyzoo.league.run.meta_strategy import META_STRATEGIES
 from penaltyzoo.league.workers.backends import BACKENDS, DEFAULT_TASK_TIMEOUT
-from penaltyzoo.league.workers.tasks import ENGINES
 from penaltyzoo.play.agent import build_agent
+from penaltyzoo.play.batch_acting import ENGINES
 from penaltyzoo.train.config import (
     RUN_NAME_PATTERN,
     AgentSpec,

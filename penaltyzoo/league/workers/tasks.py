@@ -31,13 +31,9 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import Agent, Factories, agent_context, build_agent, instantiate
-from penaltyzoo.play.batch_match import Pairing, batch_player, play_matches
+from penaltyzoo.play.batch_acting import ENGINES
+from penaltyzoo.play.batch_match import BATCH, Pairing, batch_player, play_matches
 from penaltyzoo.play.match import Match
-
-# where a task's matches are played: the AEC env, trial by trial (the reference), or the batched
-# engine (an evaluation task's matches, many trials at once: play.batch_match)
-ENGINES = ("scalar", "batched")
-BATCH = 4096                     # games the batched engine steps together
 
 
 @dataclass(frozen=True)
