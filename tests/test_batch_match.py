@@ -7,6 +7,7 @@ through per-game copies where it cannot act in batch."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from penaltyzoo.cli.main import main
@@ -25,6 +26,7 @@ from penaltyzoo.league.workers.tasks import (
 )
 from penaltyzoo.play.batch_acting import ENGINES
 from penaltyzoo.play.records import read_records
+from tests.test_league import comparable, run_league
 
 EXACT = ("seed", "outcome", "shot_angle_deg", "shot_power", "side", "cycles", "touched",
          "hit_post", "truncated", "keeper_steps", "preset")
@@ -126,3 +128,17 @@ def test_eval_on_the_batched_engine_writes_the_scalar_records(tmp_path):
     _same(scalar.to_dict("records"), batched.to_dict("records"))
     rest = [c for c in scalar.columns if c not in EXACT + FLOATS]
     assert scalar[rest].equals(batched[rest])
+
+
+def test_a_league_evaluates_on_the_batched_engine_as_on_the_scalar_one(tmp_path):
+    # the tiny league of tests/test_league.py with [run] engine = "batched": the learners'
+    # records bit for bit (they play on the AEC env either way), the evaluations' draw for draw
+    runs = {e: run_league(tmp_path, e, run={"engine": e})[1] for e in ENGINES}
+    frames = {e: comparable(d) for e, d in runs.items()}
+    (a, state_a), (b, state_b) = frames["scalar"], frames["batched"]
+    assert list(a.columns) == list(b.columns) and len(a) == len(b)
+    train = a["kind"] == "train"
+    assert train.any() and (~train).any()
+    pd.testing.assert_frame_equal(a[train], b[train])
+    _same(a[~train].to_dict("records"), b[~train].to_dict("records"))
+    assert state_a["payoff"] == state_b["payoff"]
