@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from penaltyzoo.cli.main import main
+from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_value import plan_payloads, shot_payloads
@@ -25,6 +26,8 @@ from penaltyzoo.league.workers.tasks import (
     run_task,
 )
 from penaltyzoo.play.batch_acting import ENGINES
+from penaltyzoo.play.batch_match import PerGameCopies, batch_player, deep_copies, play_agents
+from penaltyzoo.play.match import Match
 from penaltyzoo.play.records import read_records
 from tests.test_league import comparable, run_league
 
@@ -80,14 +83,30 @@ def test_scripted_matches_write_the_same_records_draw_for_draw(contested, kicker
           _rows(contested, keeper, kicker, 50, "batched"))
 
 
-def test_a_keeper_that_cannot_act_in_batch_plays_through_per_game_copies(contested):
-    # the guessing keeper has no batched act: one copy a game, its own draws, every trial
+def test_a_player_that_cannot_act_in_batch_plays_through_per_game_copies(contested):
+    # the guessing keeper has no batched act: in play_agents (the eval command) one deep copy
+    # a game; it draws nothing here (a stay action: no ties), so even its copies agree
+    env = raw_env(**contested)
+    seeds = [trial_seed(9, t) for t in range(30)]
+    rows = {}
+    for engine in ENGINES:
+        keeper = build(AgentPayload("guess", "guess", {"guess_y": 1.0}), "keeper", env, True, 1)
+        kicker = build(AgentPayload("spread", "spread"), "kicker", env, True, 2)
+        if engine == "batched":
+            assert isinstance(batch_player(keeper, deep_copies(keeper, 0), "keeper"),
+                              PerGameCopies)
+            rows[engine] = play_agents(env, keeper, kicker, seeds)
+        else:
+            match = Match(env, keeper, kicker)
+            rows[engine] = [{"seed": s, **match.play(s, learn=False)} for s in seeds]
+    _same(rows["scalar"], rows["batched"])
+
+
+def test_a_league_task_whose_player_cannot_act_in_batch_plays_on_the_aec_env(contested):
     keeper = AgentPayload("guess", "guess", {"guess_y": 1.0})
-    rows = _rows(contested, keeper, AgentPayload("spread", "spread"), 30, "batched")
-    assert len(rows) == 30 and {r["keeper_steps"] for r in rows} != {0}
-    scalar = _rows(contested, keeper, AgentPayload("spread", "spread"), 30, "scalar")
-    # the guess keeper draws nothing here (a stay action: no ties), so even its copies agree
-    _same(scalar, rows)
+    kicker = AgentPayload("spread", "spread")
+    assert (_rows(contested, keeper, kicker, 20, "batched")
+            == _rows(contested, keeper, kicker, 20, "scalar"))
 
 
 def test_a_frozen_dqn_keeper_acts_in_one_forward(contested):

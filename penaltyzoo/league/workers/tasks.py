@@ -32,7 +32,7 @@ from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.play.action_check import check_kicker_action
 from penaltyzoo.play.agent import Agent, Factories, agent_context, build_agent, instantiate
 from penaltyzoo.play.batch_acting import ENGINES
-from penaltyzoo.play.batch_match import BATCH, Pairing, batch_player, play_matches
+from penaltyzoo.play.batch_match import BATCH, Pairing, PerGameCopies, batch_player, play_matches
 from penaltyzoo.play.match import Match
 
 
@@ -292,31 +292,52 @@ def run_evaluations(tasks: Sequence[Task]) -> list[TaskResult]:
     """Evaluation tasks of one game (:func:`plays_batched`) played together on the batched
     engine, their trials packed into one batch (:func:`~penaltyzoo.play.batch_match.
     play_matches`): each task's result, as :func:`run_task` gives it, in task order.  A worker's
-    entry point: a league's evaluations in a few large batches rather than many small ones."""
+    entry point: a league's evaluations in a few large batches rather than many small ones.
+
+    A task with a player that cannot act in batch plays on the AEC env instead, trial by trial:
+    the records the scalar path writes, at its speed (per-game copies of a player whose
+    construction reads a folder, such as a league's Nash mixture, would cost more)."""
     if not tasks or any(not plays_batched(t) or t.env != tasks[0].env for t in tasks):
         raise ValueError("run_evaluations takes evaluation tasks with engine 'batched', all in "
                          "one game")
     total = sum(m.trials for t in tasks for m in t.matches)
     games = BatchedPenalty(max(1, min(BATCH, total)), **dict(tasks[0].env))
-    frozen, matches, places = _Frozen(games.game), [], []
-    for task in tasks:
+    frozen = _Frozen(games.game)
+    results: list[TaskResult | list[tuple[Pairing, MatchResult]]] = []
+    batched: list[int] = []
+    for i, task in enumerate(tasks):
         where = _Where(task)
         try:
-            matches.append(_pairings(task, frozen, where))
+            pairs = _pairings(task, frozen, where)
+            if any(isinstance(p, PerGameCopies) for pair, _ in pairs
+                   for p in (pair.keeper, pair.kicker)):
+                results.append(_play_task(task, where))
+                continue
         except Exception as err:
             raise where.error(err) from err
-        places.append(where)
-    flat = [pair for task_pairs in matches for pair in task_pairs]
+        results.append(pairs)
+        batched.append(i)
+    _play_pairings(games, [tasks[i] for i in batched], [results[i] for i in batched])
+    games.game.close()
+    return [r if isinstance(r, TaskResult) else TaskResult(t.task_id, [m for _, m in r])
+            for t, r in zip(tasks, results, strict=True)]
+
+
+def _play_pairings(games: BatchedPenalty, tasks: Sequence[Task],
+                   pairs: Sequence[list[tuple[Pairing, MatchResult]]]) -> None:
+    """Every task's matches in one batch; each result gets its rows."""
+    flat = [pair for task_pairs in pairs for pair in task_pairs]
+    if not flat:
+        return
     try:
         rows = play_matches(games, [pairing for pairing, _ in flat])
     except Exception as err:
-        where = places[0] if len(places) == 1 else _Where(tasks[0])
-        where.doing = f"playing {len(tasks)} evaluation tasks on the batched engine"
+        where = _Where(tasks[0])
+        where.doing = (f"playing {len(tasks)} evaluation tasks on the batched engine "
+                       f"({', '.join(t.task_id for t in tasks[:3])}...)")
         raise where.error(err) from err
     for (_, result), match_rows in zip(flat, rows, strict=True):
         result.rows = match_rows
-    games.game.close()
-    return [TaskResult(t.task_id, [r for _, r in m]) for t, m in zip(tasks, matches, strict=True)]
 
 
 def _play_task(task: Task, where: _Where) -> TaskResult:
