@@ -21,8 +21,12 @@ Draw for draw: game ``t`` is reset with the trial's seed as the AEC env is (the 
 the scalar simulator's random streams), and a player that acts in batch draws what the scalar
 player draws over the same trials in order, so a match of scripted players writes the outcomes,
 shots and cycles the scalar :class:`Match` writes (``tests/test_batch_match.py``); floats agree
-to the engine's tolerance (1e-9 m), not always to the last bit.  Per-game copies draw from
-their own generators: the same distribution, other draws.
+to the engine's tolerance (1e-9 m), not always to the last bit.  Where a player draws
+within a trial the order differs: the oracle's tie-breaks (only a keeper without a stay action
+meets a tie) and a symmetric DQN's tied Q-values are drawn a cycle of all games at a time, and a
+DQN's one forward of the batch may round a Q-value differently from one row's.  Per-game copies
+draw from their own generators: the same distribution, other draws (the league's workers play a
+task with such a player on the AEC env instead: ``league.workers.tasks.run_evaluations``).
 """
 
 from __future__ import annotations
@@ -64,10 +68,6 @@ class PerGameCopies:
     def act_rows(self, rows: np.ndarray, observations: np.ndarray, infos: Infos) -> list[Any]:
         return [self.copy(int(j)).act(observations[k], row_info(infos, k))
                 for k, j in enumerate(rows)]
-
-    def end_trials(self, records: Sequence[Mapping[str, Any]]) -> None:
-        for j, record in enumerate(records):
-            self.copy(j).end_trial(record)
 
 
 def batch_player(agent: Agent, make: Callable[[int], Agent], role: str) -> Agent | PerGameCopies:
