@@ -11,8 +11,9 @@ for each trial::
 ``setup(context)`` is called once before the first trial, with the spaces and the physics preset;
 ``train(False)`` switches exploration and learning off for evaluation.  A frozen player may also
 act on many games at once, ``act_batch(observations, infos)`` (a kicker: or ``shots(n)``), which
-the batched engine's evaluations use (:mod:`penaltyzoo.play.batch_match`); it is optional.  :class:`BaseAgent` gives
-every method a sensible default, so a scripted kicker only writes ``act``.
+the batched engine's evaluations use (:mod:`penaltyzoo.play.batch_match`); it is optional.
+:class:`BaseAgent` gives every method a sensible default, so a scripted kicker only writes
+``act``.
 
 A spec names an agent: a registered short name (``spread``, ``oracle``, ``dqn``...) or
 ``module:Class``, with keyword arguments given apart.  Registered names come from the entry-point
