@@ -218,8 +218,9 @@ class DQNKeeper(BaseAgent):
             return cached[int(self.rng.random() * len(cached))]
         return cached
 
-    def act_batch(self, observations: np.ndarray) -> np.ndarray:
-        """:meth:`act` for each row of N games' observations, one forward for all."""
+    def act_batch(self, observations: np.ndarray, infos: Any = None) -> np.ndarray:
+        """:meth:`act` for each row of N games' observations, one forward for all (a frozen
+        keeper draws only where Q ties, as :meth:`act` does)."""
         return act_rows(self, observations)
 
     # ------------------------------------------------------------------ learning

@@ -26,7 +26,8 @@ import numpy as np
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.league.equilibrium.saved import SavedLeague
-from penaltyzoo.league.workers.tasks import load_bytes, reseed
+from penaltyzoo.league.workers.checkpoint_bytes import load_bytes
+from penaltyzoo.league.workers.tasks import reseed
 from penaltyzoo.play.agent import Agent, AgentContext, BaseAgent, make_agent
 
 # env options that decide what the members see and do; the rest (rewards) they never read

@@ -25,7 +25,7 @@ from penaltyzoo.league.run.entries import (
 from penaltyzoo.league.run.league_state import LeagueState
 from penaltyzoo.league.run.matchmaking import WinRates
 from penaltyzoo.league.run.ratings import Ratings
-from penaltyzoo.league.workers.tasks import checkpoint_bytes, frozen_bytes
+from penaltyzoo.league.workers.checkpoint_bytes import checkpoint_bytes, frozen_bytes
 from penaltyzoo.play.agent import build_agent
 
 
