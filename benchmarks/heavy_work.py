@@ -34,13 +34,13 @@ from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_value import measure_game_value, plan_payloads, shot_payloads
 from penaltyzoo.league.game.measure import Cell, play_cells
 from penaltyzoo.league.workers.backends import SerialBackend
+from penaltyzoo.league.workers.checkpoint_bytes import checkpoint_bytes
 from penaltyzoo.league.workers.task_groups import map_tasks
 from penaltyzoo.league.workers.tasks import (
     AgentPayload,
     MatchPlan,
     Task,
     build,
-    checkpoint_bytes,
 )
 
 ENGINES = ("scalar", "batched")
@@ -78,7 +78,8 @@ def league_eval_tasks(trials: int, engine: str) -> list[Task]:
                    build(AgentPayload("b", "bandit", bandit_args), "kicker", aec, False))),
                *shot_payloads(aec)]
     return [Task(f"eval/{k.label}/{c.label}", env, "keeper", k, False,
-                 (MatchPlan(0, c, derive_seed(0, "eval", k.label, c.label), trials),), engine)
+                 (MatchPlan(0, c, derive_seed(0, "eval", k.label, c.label), trials),),
+                 engine=engine)
             for k in keepers for c in kickers]
 
 

@@ -16,12 +16,12 @@ from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.game.game_value import plan_payloads, shot_payloads
 from penaltyzoo.league.game.measure import Cell, play_cells
+from penaltyzoo.league.workers.checkpoint_bytes import checkpoint_bytes
 from penaltyzoo.league.workers.tasks import (
     AgentPayload,
     MatchPlan,
     Task,
     build,
-    checkpoint_bytes,
     plays_batched,
     run_task,
 )
@@ -43,7 +43,8 @@ def contested() -> dict:
 
 def _rows(env: dict, keeper: AgentPayload, kicker: AgentPayload, trials: int, engine: str,
           seed: int = 11) -> list[dict]:
-    task = Task("t", env, "keeper", keeper, False, (MatchPlan(0, kicker, seed, trials),), engine)
+    task = Task("t", env, "keeper", keeper, False, (MatchPlan(0, kicker, seed, trials),),
+                engine=engine)
     result = run_task(task)
     assert (result.matches[0].keeper, result.matches[0].kicker) == (keeper.label, kicker.label)
     return result.matches[0].rows
@@ -124,12 +125,12 @@ def test_a_frozen_dqn_keeper_acts_in_one_forward(contested):
 def test_learning_tasks_and_waiting_kickers_stay_on_the_scalar_path(contested):
     plan = (MatchPlan(0, AgentPayload("s", "spread"), 1, 1),)
     oracle = AgentPayload("oracle", "oracle")
-    assert plays_batched(Task("t", contested, "keeper", oracle, False, plan, "batched"))
-    assert not plays_batched(Task("t", contested, "keeper", oracle, True, plan, "batched"))
+    assert plays_batched(Task("t", contested, "keeper", oracle, False, plan, engine="batched"))
+    assert not plays_batched(Task("t", contested, "keeper", oracle, True, plan, engine="batched"))
     watching = scenario_env("watching")
-    assert not plays_batched(Task("t", watching, "keeper", oracle, False, plan, "batched"))
+    assert not plays_batched(Task("t", watching, "keeper", oracle, False, plan, engine="batched"))
     with pytest.raises(ValueError, match="unknown engine 'gpu'; valid engines: scalar, batched"):
-        run_task(Task("t", contested, "keeper", oracle, False, plan, "gpu"))
+        run_task(Task("t", contested, "keeper", oracle, False, plan, engine="gpu"))
 
 
 def test_eval_on_the_batched_engine_writes_the_scalar_records(tmp_path):

@@ -55,7 +55,7 @@ def test_a_config_without_train_resolves_as_before():
 
 
 def test_a_keeper_that_cannot_act_in_batches_is_refused(tmp_path):
-    cfg = _config(keeper={"spec": "oracle"})
+    cfg = _config(keeper={"spec": "guess", "args": {"guess_y": 1.0}})
     with pytest.raises(ValueError, match="act_batch"):
         TrainingRun(cfg, tmp_path / "run", progress=False).run()
     assert not (tmp_path / "run").exists()

@@ -38,16 +38,17 @@ import numpy as np
 from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.batch_game import BatchedPenalty
 from penaltyzoo.envs.infos import start_info
+from penaltyzoo.play.batch_acting import acts_in_batch
 
 Played = tuple[int, int, dict[str, Any]]      # (trial, env seed, the env's record)
 
 
 def check_batched_keeper(keeper: Any, spec: str) -> None:
     """A ValueError naming the keeper if it cannot act for N games at once."""
-    if not callable(getattr(keeper, "act_batch", None)):
+    if not acts_in_batch(keeper):
         raise ValueError(f"train.envs > 1 plays the keeper in batches: keeper {spec!r} has no "
-                         "act_batch(observations); use envs = 1, or a keeper that has "
-                         "one (dqn and its variants)")
+                         "act_batch(observations, infos); use envs = 1, or a keeper that has "
+                         "one (dqn and its variants, oracle, plans)")
 
 
 def watched(played: Iterator[Played], hook: Any) -> Iterator[tuple[int, dict[str, Any]]]:
@@ -112,7 +113,8 @@ class _Chunk:
         live = self.trial_of >= 0
         rows = np.flatnonzero(live)
         actions = self.owner.filler.copy()
-        actions[rows] = self.keeper.act_batch(obs[rows])
+        infos = self.games.infos()
+        actions[rows] = self.keeper.act_batch(obs[rows], {k: v[rows] for k, v in infos.items()})
         reward, _, terminated, truncated = self.games.keeper_step(actions, live)
         next_obs = self.games.keeper_observations()
         if self.learn:

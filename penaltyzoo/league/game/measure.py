@@ -93,7 +93,7 @@ def play_cells(env_kwargs: Mapping[str, Any], cells: Sequence[Cell], backend: Ba
     backend = backend or SerialBackend()
     tasks = [Task(f"measure/{cell.keeper.label}/{cell.kicker.label}", dict(env_kwargs), "keeper",
                   cell.keeper, False, (MatchPlan(0, cell.kicker, cell.seed, cell.trials),),
-                  engine) for cell in cells]
+                  engine=engine) for cell in cells]
     if tasks and all(plays_batched(t) for t in tasks):
         return _play_grouped(tasks, backend, tick)
     out: list[Counts] = []

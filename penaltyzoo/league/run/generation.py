@@ -104,7 +104,7 @@ class Planner:
                 index += 1
             tasks.append(Task(f"g{g:04d}/{learner.name}", self.env_kwargs, learner.population,
                               self.payload(learner, learning=True), True, tuple(plans),
-                              next_checkpoint(learner)))
+                              save_as=next_checkpoint(learner)))
         tasks += self.evaluations(state, f"g{g:04d}", index, ids)
         return tasks, ids
 
@@ -134,5 +134,5 @@ class Planner:
             index += 1
             tasks.append(Task(f"{phase}/eval/{keeper}/{kicker}", self.env_kwargs, "keeper",
                               self.payload(by_name[keeper]), False, (plan,),
-                              self.cfg.run.engine))
+                              engine=self.cfg.run.engine))
         return tasks
