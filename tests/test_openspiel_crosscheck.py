@@ -1,7 +1,7 @@
 """The package's matrix-game solutions checked against OpenSpiel's (issue 24).
 
-Each shipped game measurement (``docs/*.json``: the contested grid and the watching grids that
-``penaltyzoo game-value`` wrote) is solved twice: by :func:`penaltyzoo.analysis.gametheory.
+Each shipped game measurement (``penaltyzoo/data/game_values/*.json``: the contested grid and
+the watching grids that ``penaltyzoo game-value`` wrote) is solved twice: by :func:`penaltyzoo.analysis.gametheory.
 solve_zero_sum` (scipy's LP) and by OpenSpiel's ``lp_solver.solve_zero_sum_matrix_game`` on
 ``pyspiel.create_matrix_game`` of the same save-rate matrix.  Values and both mixtures agree to
 1e-6, and so do the value and mixtures the measurement saved when it was made.
@@ -20,7 +20,7 @@ from penaltyzoo.analysis.gametheory import solve_zero_sum
 pyspiel = pytest.importorskip("pyspiel")
 lp_solver = pytest.importorskip("open_spiel.python.algorithms.lp_solver")
 
-DOCS = Path(__file__).resolve().parents[1] / "docs"
+DOCS = Path(__file__).resolve().parents[1] / "penaltyzoo" / "data" / "game_values"
 GAMES = [(path.name, name) for path in sorted(DOCS.glob("*.json"))
          for name in json.loads(path.read_text(encoding="utf-8")).get("games", {})]
 TOL = 1e-6

@@ -100,7 +100,8 @@ def test_a_name_that_is_neither_lists_the_shipped_names(tmp_path, monkeypatch):
 def test_the_cli_trains_a_name_and_refuses_an_unknown_one(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(["train", "no-such-config"]) == 2
-    assert "shipped configs: beyond-shaped" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "shipped configs: " in err and "beyond-shaped" in err
     assert not any(tmp_path.iterdir())
 
 

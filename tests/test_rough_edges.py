@@ -79,7 +79,7 @@ def test_the_leagues_top_lists_show_the_ordinal_they_are_sorted_by():
     text = summary_text(LeagueState(generation=1, trial=10, ratings=ratings), cfg, {})
     line = next(x for x in text.splitlines() if "top keepers" in x)
     assert "ordinal" in line
-    assert line.index("steady 23.0") < line.index("lucky 21.0")
+    assert line.index("steady 23 (26") < line.index("lucky 21 (30")     # ratings as integers
 
 
 def test_aggregate_intervals_stay_in_the_unit_interval():

@@ -37,7 +37,7 @@ def test_the_defaults_are_the_clones_folders_from_any_working_directory(elsewher
         main([argv[0], "--help"])
     help_text = capsys.readouterr().out
     assert "--configs DIR" in help_text and "--results DIR" in help_text
-    assert str(ROOT / "configs") in " ".join(help_text.split())
+    assert "the clone's configs/" in " ".join(help_text.split())
 
 
 @pytest.mark.parametrize("what, name", [("thesis", "reproduce"), ("side-bias", "run_study"),
