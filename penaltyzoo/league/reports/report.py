@@ -34,6 +34,7 @@ from penaltyzoo.analysis.report_kit import (
 )
 from penaltyzoo.analysis.tables import side_table
 from penaltyzoo.core.provenance import header_lines
+from penaltyzoo.league.reports.deep_gaps import deep_gap_blocks, deep_gap_rows
 from penaltyzoo.league.reports.report_equilibrium import equilibrium_blocks
 from penaltyzoo.league.reports.verdict import reference_value
 from penaltyzoo.league.run.entries import Entry
@@ -377,7 +378,9 @@ def write_league_report(run_dir: str | Path, out_dir: str | Path | None = None) 
     out.mkdir(parents=True, exist_ok=True)
     blocks = _opening(s) + _headline(s)
     gv = reference_value(cfg.resolved_env())
-    blocks += equilibrium_blocks(run_dir, s, records, gv) + _over_the_run(s, out)
+    blocks += equilibrium_blocks(run_dir, s, records, gv)
+    blocks += deep_gap_blocks(deep_gap_rows(cfg, s, read_trusted_state(run_dir), records))
+    blocks += _over_the_run(s, out)
     blocks += _payoff_section(s, entries, out) + _ratings(s)
     if "scenario_check" in s:
         blocks += _scenario_blocks(s["scenario_check"])

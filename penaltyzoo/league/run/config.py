@@ -106,7 +106,8 @@ class Member(AgentSpec):
     A fixed entry with ``in_pool = false`` is a probe: evaluated, never trained against.
     ``reset_on_snapshot``: start again from the initial weights after each snapshot (AlphaStar's
     exploiters).  ``checkpoint``: weights to start from (a learner) or to play with (a fixed
-    entry), e.g. a ``penaltyzoo train`` run's.
+    entry), e.g. a ``penaltyzoo train`` run's.  ``trials_per_match``: this learner's, instead
+    of the league's (a learner on batched games, ``deep-keeper``, plays many more).
     """
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.\-\[\],+]+$")
@@ -118,11 +119,12 @@ class Member(AgentSpec):
     checkpoint: str | None = None
     matchmaking: Matchmaking | None = None     # this learner's own, instead of the league's
     snapshots: Snapshots | None = None         # this learner's own, instead of the league's
+    trials_per_match: StrictInt | None = Field(None, ge=1)   # this learner's own
 
     @model_validator(mode="after")
     def _learner_only(self) -> Member:
         if not self.learner:
-            for key in ("opponents", "matchmaking", "snapshots"):
+            for key in ("opponents", "matchmaking", "snapshots", "trials_per_match"):
                 if getattr(self, key):
                     raise ValueError(f"member {self.name!r}: {key} is for learners only "
                                      "(set learner = true)")

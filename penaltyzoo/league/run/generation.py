@@ -87,13 +87,14 @@ class Planner:
         index = 0
         for learner in state.learners:
             plans = []
+            trials = (self.cfg.member(learner.name).trials_per_match
+                      or self.cfg.league.trials_per_match)
             for pick in self._picks(learner, state, g):
                 # a learner's latest weights are rated as the learner, an entry as itself
                 opponent = learners[pick.opponent] if pick.mode == "self_play" else (
                     by_name[pick.opponent])
                 plans.append(MatchPlan(index, self.payload(opponent),
-                                       derive_seed(self.seed, "match", g, index),
-                                       self.cfg.league.trials_per_match))
+                                       derive_seed(self.seed, "match", g, index), trials))
                 pair = (learner.name, opponent.name)
                 ids[index] = pair if learner.population == "keeper" else pair[::-1]
                 index += 1

@@ -8,6 +8,10 @@ learning off.  Nothing here reads the league's state or the clock, and every ran
 from the seeds in the task, so running a task again (on another worker, another backend, after a
 worker died) gives the same result.  That is what makes a league deterministic.
 
+A learner that trains on batched games (``learn_against(env_kwargs, opponent, trials, seed)``,
+the deep learners of ``penaltyzoo.agents.deep_br``) plays its learning matches there instead:
+the same trials (trial ``t`` seeded ``trial_seed(seed, t)``), their records returned alike.
+
 Checkpoints travel as bytes, not paths, so a worker on another machine (Ray) needs no shared
 file system.  A failure inside a task (a plug-in that raises, a checkpoint that does not load)
 is raised as a :class:`TaskError` that names the task, the player at fault (its spec and league
@@ -208,6 +212,19 @@ def run_task(task: Task) -> TaskResult:
         raise where.error(err) from err
 
 
+def _play_match(task: Task, plan: MatchPlan, match: Match, where: _Where
+                ) -> list[dict[str, Any]]:
+    """A match's trials through the trial loop, each record with its seed."""
+    rows = []
+    for t in range(plan.trials):
+        where.doing = f"match {plan.index}, trial {t} of {plan.trials}"
+        seed = trial_seed(plan.seed, t)
+        record = match.play(seed, learn=task.learn and task.role == "keeper",
+                            learn_kicker=task.learn and task.role == "kicker")
+        rows.append({"seed": seed, **record})
+    return rows
+
+
 def _play_task(task: Task, where: _Where) -> TaskResult:
     env = raw_env(**dict(task.env))
     other = "kicker" if task.role == "keeper" else "keeper"
@@ -227,15 +244,11 @@ def _play_task(task: Task, where: _Where) -> TaskResult:
         keeper, kicker = (agent, opponent) if task.role == "keeper" else (opponent, agent)
         labels = ((task.agent.label, plan.opponent.label) if task.role == "keeper"
                   else (plan.opponent.label, task.agent.label))
-        match = Match(env, keeper, kicker)
-        learn_keeper = task.learn and task.role == "keeper"
-        learn_kicker = task.learn and task.role == "kicker"
-        rows = []
-        for t in range(plan.trials):
-            where.doing = f"match {plan.index}, trial {t} of {plan.trials}"
-            seed = trial_seed(plan.seed, t)
-            record = match.play(seed, learn=learn_keeper, learn_kicker=learn_kicker)
-            rows.append({"seed": seed, **record})
+        if task.learn and callable(getattr(agent, "learn_against", None)):
+            where.doing = f"match {plan.index}, {plan.trials} trials on batched games"
+            rows = list(agent.learn_against(task.env, opponent, plan.trials, plan.seed))
+        else:
+            rows = _play_match(task, plan, Match(env, keeper, kicker), where)
         results.append(MatchResult(plan.index, labels[0], labels[1], rows))
     where.doing = "saving the learner's checkpoint"
     stats = {}
