@@ -12,11 +12,13 @@ import pytest
 
 from penaltyzoo.agents.deep_br.batch_replay import BatchReplay
 from penaltyzoo.agents.deep_br.features import with_clock
+from penaltyzoo.agents.deep_br.opponents import keeper_driver
 from penaltyzoo.agents.deep_br.settings import BatchSettings
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.aec import raw_env
 from penaltyzoo.envs.scenarios import scenario_env
+from penaltyzoo.league.equilibrium.exact_game import WIDTH, ExactGame, Replicates
 from penaltyzoo.league.workers.tasks import AgentPayload, MatchPlan, Task, run_task
 from penaltyzoo.play.agent import build_agent
 
@@ -92,3 +94,48 @@ def test_league_task_plays_its_matches_on_batched_games(role):
     frozen = AgentPayload("me@v1", spec, SMALL, result.frozen)
     again = run_task(Task("e", ENV, role, frozen, False, (MatchPlan(0, opponent, 5, 10),)))
     assert len(again.matches[0].rows) == 10
+
+
+def _keeper_rate(keeper, shot: int, trials: int, seed: int) -> float:
+    games = keeper.games(ENV)
+    return games.play(lambda rows: np.full(len(rows), shot), trials, seed, learn=False).rate
+
+
+@pytest.mark.slow
+def test_deep_keeper_commits_to_a_one_corner_kicker():
+    """Against a kicker that always shoots hard inside the +y post (shot 12), the oracle
+    standing in the middle saves about 20%; a keeper that commits that way in the run-up
+    about 70%.  The trained deep keeper must save at least 25 points more than the oracle."""
+    env = raw_env(**ENV)
+    keeper = build_agent(KEEPER, "keeper", env, 1, num_envs=128, decay_trials=8000)
+    oracle = ExactGame(ENV)
+    reps = Replicates(np.full(4000, 12), np.random.default_rng(0).random((4000, WIDTH)))
+    still = oracle.saves(np.full((1, oracle.blind), -1), reps,
+                         (np.zeros(4000, np.int64), np.arange(4000))).mean()
+    keeper.train_on(ENV, lambda rows: np.full(len(rows), 12), 12_000, seed=5)
+    assert _keeper_rate(keeper, 12, 4000, seed=99) >= still + 0.25
+
+
+@pytest.mark.slow
+def test_deep_kicker_shoots_away_from_a_keeper_that_always_dashes_one_way():
+    """Against a keeper that dashes full power to +y through the run-up (then reacts), a hard
+    shot inside the -y post scores far more than its mirror image; the trained deep kicker's
+    greedy shot is on the -y side and scores at least 30 points more than its mirror."""
+    env = raw_env(**ENV)
+    kicker = build_agent(KICKER, "kicker", env, 2, num_envs=128, decay_trials=3000)
+    plan = build_agent("plan", "keeper", env, 0, action=2, hold=6)
+    plan.train(False)
+    games = kicker.games(ENV)
+    kicker.train_on(ENV, keeper_driver(plan, games.games), 5000, seed=7)
+    table = env.kicker_action_table
+    shot = kicker.act(games.games.kicker_observations()[0], {"cycle": 0})
+    mirror = next(j for j, a in enumerate(table) if a.power == table[shot].power
+                  and np.isclose(a.angle, -table[shot].angle))
+    game = ExactGame(ENV)
+
+    def goals(j: int) -> float:
+        reps = Replicates(np.full(3000, j), np.random.default_rng(j).random((3000, WIDTH)))
+        seq = np.full((1, game.blind), 2)
+        return 1.0 - game.saves(seq, reps, (np.zeros(3000, np.int64), np.arange(3000))).mean()
+
+    assert table[shot].angle < 0 and goals(shot) >= goals(mirror) + 0.3

@@ -42,8 +42,9 @@ def _save_rate(payoff: Mapping[str, Any], keeper: str, kicker: str) -> float:
     return payoff["saves"][i][j] / payoff["n"][i][j]
 
 
-def _keeper_row(game: ExactGame | None, payoff: Mapping[str, Any], records: pd.DataFrame,
-                name: str, mix: Mapping[str, float], fresh: int, seed: int) -> dict[str, Any]:
+def keeper_row(game: ExactGame | None, payoff: Mapping[str, Any], records: pd.DataFrame,
+               name: str, mix: Mapping[str, float], fresh: int, seed: int) -> dict[str, Any]:
+    """A keeper snapshot's save rate against ``mix`` and the exact keeper response's."""
     rate = sum(w * _save_rate(payoff, name, c) for c, w in mix.items())
     row: dict[str, Any] = {"rate": rate, "exact": None, "interval": None, "response": None}
     if game is None:
@@ -57,8 +58,9 @@ def _keeper_row(game: ExactGame | None, payoff: Mapping[str, Any], records: pd.D
     return row
 
 
-def _kicker_row(payoff: Mapping[str, Any], probes: list[str], name: str,
-                mix: Mapping[str, float]) -> dict[str, Any]:
+def kicker_row(payoff: Mapping[str, Any], probes: list[str], name: str,
+               mix: Mapping[str, float]) -> dict[str, Any]:
+    """A kicker snapshot's goal rate against ``mix`` and the best probe shot's."""
     def goals(kicker: str) -> float:
         return sum(w * (1.0 - _save_rate(payoff, k, kicker)) for k, w in mix.items())
 
@@ -85,8 +87,8 @@ def deep_gap_rows(cfg: LeagueConfig, summary: Mapping[str, Any], state: LeagueSt
             mix = by_generation.get(e.generation - 1)
             if e.source != learner or mix is None:
                 continue
-            row = (_keeper_row(game, payoff, records, e.name, mix, fresh, seed)
-                   if e.population == "keeper" else _kicker_row(payoff, probes, e.name, mix))
+            row = (keeper_row(game, payoff, records, e.name, mix, fresh, seed)
+                   if e.population == "keeper" else kicker_row(payoff, probes, e.name, mix))
             gap = None if row["exact"] is None else row["rate"] - row["exact"]
             rows.append({"learner": learner, "population": e.population, "snapshot": e.name,
                          "generation": e.generation, "mixture": mix, "gap": gap, **row})
