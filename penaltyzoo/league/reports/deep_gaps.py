@@ -6,8 +6,10 @@ exact best response's rate against the same mixture.
 * a keeper snapshot: its save rate against the kicker mixture, from the evaluation matches,
   less the exact keeper best response's (every blind run-up then the oracle,
   :func:`penaltyzoo.league.equilibrium.exact_keeper.keeper_best_response`) against the
-  mixture's shots (each kicker entry's evaluated shot distribution, weighted), measured on
-  ``fresh`` trials that did not choose it;
+  mixture's shots (each kicker entry's evaluated shot distribution, weighted, each trial's
+  shot matched to the nearest shot of the table, as the grid's response reads them: a kicker
+  off the table, ``spread``, is answered as its nearest table shots), measured on ``fresh``
+  trials that did not choose it;
 * a kicker snapshot: its goal rate against the keeper mixture, less the best pure shot's (the
   exact best response of a kicker that cannot see the keeper), from the league's held-out
   probe shots (``probe_shots``) against the same keepers.  That choice and its value come
