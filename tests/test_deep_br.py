@@ -12,7 +12,6 @@ import pytest
 
 from penaltyzoo.agents.deep_br.batch_replay import BatchReplay
 from penaltyzoo.agents.deep_br.features import with_clock
-from penaltyzoo.agents.deep_br.opponents import keeper_driver
 from penaltyzoo.agents.deep_br.settings import BatchSettings
 from penaltyzoo.core.outcomes import OUTCOMES
 from penaltyzoo.core.seeds import trial_seed
@@ -21,6 +20,7 @@ from penaltyzoo.envs.scenarios import scenario_env
 from penaltyzoo.league.equilibrium.exact_game import WIDTH, ExactGame, Replicates
 from penaltyzoo.league.workers.tasks import AgentPayload, MatchPlan, Task, run_task
 from penaltyzoo.play.agent import build_agent
+from penaltyzoo.sim.batched import layout as L
 
 ENV = scenario_env("contested", {"keeper_observation": "kinematic", "keeper_reward": "sparse",
                                  "outcome_rewards": {"goal": -1.0, "save": 1.0,
@@ -118,20 +118,24 @@ def test_deep_keeper_commits_to_a_one_corner_kicker():
 
 @pytest.mark.slow
 def test_deep_kicker_shoots_away_from_a_keeper_that_always_dashes_one_way():
-    """Against a keeper that dashes full power to +y through the run-up (then reacts), a hard
-    shot inside the -y post scores far more than its mirror image; the trained deep kicker's
-    greedy shot is on the -y side and scores at least 30 points more than its mirror."""
+    """Against a keeper that dashes full power to +y through the run-up (action 2, every blind
+    cycle), then reacts as the oracle, a hard shot inside the -y post scores far more than its
+    mirror image; the trained deep kicker's greedy shot is on the -y side and scores at least
+    30 points more than its mirror."""
     env = raw_env(**ENV)
     kicker = build_agent(KICKER, "kicker", env, 2, num_envs=128, decay_trials=3000)
-    plan = build_agent("plan", "keeper", env, 0, action=2, hold=6)
-    plan.train(False)
-    games = kicker.games(ENV)
-    kicker.train_on(ENV, keeper_driver(plan, games.games), 5000, seed=7)
+    game = ExactGame(ENV)
+    games = kicker.games(ENV).games
+
+    def keeper(live: np.ndarray) -> np.ndarray:
+        cycle = games.sim.Z[L.CYCLE]
+        return np.where(cycle < game.blind, 2, game.reaction(games.sim.F))
+
+    kicker.train_on(ENV, keeper, 5000, seed=7)
     table = env.kicker_action_table
-    shot = kicker.act(games.games.kicker_observations()[0], {"cycle": 0})
+    shot = kicker.act(games.kicker_observations()[0], {"cycle": 0})
     mirror = next(j for j, a in enumerate(table) if a.power == table[shot].power
                   and np.isclose(a.angle, -table[shot].angle))
-    game = ExactGame(ENV)
 
     def goals(j: int) -> float:
         reps = Replicates(np.full(3000, j), np.random.default_rng(j).random((3000, WIDTH)))
