@@ -8,6 +8,10 @@ plays with learning off.  Nothing here reads the league's state or the clock, an
 draw comes from the seeds in the task, so running a task again (on another worker, another
 backend, after a worker died) gives the same result.  That is what makes a league deterministic.
 
+A learner that trains on batched games (``learn_against(env_kwargs, opponent, trials, seed)``,
+the deep learners of ``penaltyzoo.agents.deep_br``) plays its learning matches there instead:
+the same trials (trial ``t`` seeded ``trial_seed(seed, t)``), their records returned alike.
+
 Checkpoints travel as bytes, not paths, so a worker on another machine (Ray) needs no shared
 file system.  A checkpoint may have side files (the DQN keeper's replay segments): they travel
 with it (``AgentPayload.files``), and a learning task saves its agent incrementally
@@ -312,6 +316,19 @@ def _play_pairings(games: BatchedPenalty, tasks: Sequence[Task],
         result.rows = match_rows
 
 
+def _play_match(task: Task, plan: MatchPlan, match: Match, where: _Where
+                ) -> list[dict[str, Any]]:
+    """A match's trials through the trial loop, each record with its seed."""
+    rows = []
+    for t in range(plan.trials):
+        where.doing = f"match {plan.index}, trial {t} of {plan.trials}"
+        seed = trial_seed(plan.seed, t)
+        record = match.play(seed, learn=task.learn and task.role == "keeper",
+                            learn_kicker=task.learn and task.role == "kicker")
+        rows.append({"seed": seed, **record})
+    return rows
+
+
 def _play_task(task: Task, where: _Where, folder: Path | None = None
                ) -> TaskResult:
     env = raw_env(**dict(task.env))
@@ -332,15 +349,11 @@ def _play_task(task: Task, where: _Where, folder: Path | None = None
         keeper, kicker = (agent, opponent) if task.role == "keeper" else (opponent, agent)
         labels = ((task.agent.label, plan.opponent.label) if task.role == "keeper"
                   else (plan.opponent.label, task.agent.label))
-        match = Match(env, keeper, kicker)
-        learn_keeper = task.learn and task.role == "keeper"
-        learn_kicker = task.learn and task.role == "kicker"
-        rows = []
-        for t in range(plan.trials):
-            where.doing = f"match {plan.index}, trial {t} of {plan.trials}"
-            seed = trial_seed(plan.seed, t)
-            record = match.play(seed, learn=learn_keeper, learn_kicker=learn_kicker)
-            rows.append({"seed": seed, **record})
+        if task.learn and callable(getattr(agent, "learn_against", None)):
+            where.doing = f"match {plan.index}, {plan.trials} trials on batched games"
+            rows = list(agent.learn_against(task.env, opponent, plan.trials, plan.seed))
+        else:
+            rows = _play_match(task, plan, Match(env, keeper, kicker), where)
         results.append(MatchResult(plan.index, labels[0], labels[1], rows))
     where.doing = "saving the learner's checkpoint"
     stats = {}
