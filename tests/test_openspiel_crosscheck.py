@@ -2,8 +2,9 @@
 
 Each shipped game measurement (``penaltyzoo/data/game_values/*.json``: the contested grid and
 the watching grids that ``penaltyzoo game-value`` wrote) is solved twice: by
-:func:`penaltyzoo.analysis.gametheory.solve_zero_sum` (scipy's LP) and by OpenSpiel's ``lp_solver.solve_zero_sum_matrix_game`` on
-``pyspiel.create_matrix_game`` of the same save-rate matrix.  Values and both mixtures agree to
+:func:`penaltyzoo.analysis.gametheory.solve_zero_sum` (scipy's LP) and by OpenSpiel's
+``lp_solver.solve_zero_sum_matrix_game`` on ``pyspiel.create_matrix_game`` of the same
+save-rate matrix.  Values and both mixtures agree to
 1e-6, and so do the value and mixtures the measurement saved when it was made.
 """
 
