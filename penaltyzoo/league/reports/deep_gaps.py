@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from penaltyzoo.analysis.report_kit import Block, heading, paragraph, pct, table
+from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.report_kit import Block, heading, paragraph, table
 from penaltyzoo.core.seeds import derive_seed
 from penaltyzoo.envs.actions import shot_label
 from penaltyzoo.league.equilibrium.exact_game import ExactGame
@@ -102,12 +103,12 @@ def deep_gap_blocks(rows: list[dict[str, Any]]) -> list[Block]:
     if not rows:
         return []
     shown = [{"snapshot": r["snapshot"], "generation": r["generation"],
-              "trained against": ", ".join(f"{k} {w:.2f}" for k, w in sorted(
+              "trained against": ", ".join(f"{k} {numbers.rate(w, 0)}" for k, w in sorted(
                   r["mixture"].items(), key=lambda kv: -kv[1])),
-              "its rate": pct(r["rate"]),
+              "its rate": numbers.rate(r["rate"]),
               "exact best response": ("not computed (watching)" if r["exact"] is None else
-                                      f"{r['response']} {pct(r['exact'])}"),
-              "gap (points)": "" if r["gap"] is None else f"{100 * r['gap']:+.1f}"}
+                                      f"{r['response']} {numbers.rate(r['exact'])}"),
+              "gap": "" if r["gap"] is None else numbers.points(r["gap"])}
              for r in rows]
     return [heading(2, "Deep learners: best-response gap by generation"),
             paragraph("Each snapshot of a deep PSRO learner against the mixture it trained "
