@@ -21,6 +21,8 @@ PAGE = Path(__file__).resolve().parents[1] / "docs" / "envs" / "penalty-v0.md"
 
 def test_the_envs_docstring_is_the_manual():
     assert penaltyzoo.raw_env.__doc__ == MANUAL == PenaltyParallelEnv.__doc__
+    for maker in (penaltyzoo.env, penaltyzoo.parallel_env):     # help(penaltyzoo.env) too
+        assert maker.__doc__.endswith(MANUAL) and maker.__doc__ != MANUAL
     for section in ("Observation space", "Action space", "Rewards", "Starting state",
                     "Episode end", "Arguments", "Version history"):
         assert f"\n{section}\n" in MANUAL, section

@@ -360,3 +360,7 @@ def env(**kwargs: Any) -> AECEnv:
     # raw_env validates actions itself (a ValueError naming the valid range), so only the
     # order-enforcing wrapper is needed.
     return _OrderEnforcingWrapper(raw_env(**kwargs))
+
+
+# help(penaltyzoo.env) is where a user looks first: the whole manual, not one line
+env.__doc__ = f"{env.__doc__}\n\n{MANUAL}"

@@ -279,6 +279,9 @@ def parallel_env(**kwargs: Any) -> PenaltyParallelEnv:
     return PenaltyParallelEnv(**kwargs)
 
 
+parallel_env.__doc__ = f"{parallel_env.__doc__}\n\n{MANUAL}"     # help() shows the manual
+
+
 def aec_env(**kwargs: Any) -> Any:
     """The parallel env as an every-cycle AEC env (kicker, then keeper, each cycle): what
     Tianshou's and RLlib's AEC ``PettingZooEnv`` take.  ``penaltyzoo.env()`` is the turn-based
