@@ -52,7 +52,7 @@ def run_ups(keeper, env: dict, shooter) -> list:
     games.kick(shooter(np.arange(games.n)))
     seen = []
     for _ in range(int(games.game.run_up_cycles) + 1):
-        action = keeper.act_batch(games.keeper_observations(), games.sim.Z[L.CYCLE])
+        action = keeper.act_batch(games.keeper_observations(), games.infos("keeper"))
         seen.append(action)
         games.keeper_step(action)
     return Counter("".join(map(str, r)) for r in np.array(seen).T).most_common(3)

@@ -65,8 +65,8 @@ def test_checkpoint_round_trip_acts_alike(tmp_path):
     cycles = np.arange(20) % 8
     a.save(tmp_path / "a.ckpt")
     b.load(tmp_path / "a.ckpt")
-    assert np.array_equal(a.act_batch(obs, cycles), b.act_batch(obs, cycles))
-    assert a.act(obs[3], {"cycle": 3}) == int(a.act_batch(obs[3:4], cycles[3:4])[0])
+    assert np.array_equal(a.act_batch(obs, {"cycle": cycles}), b.act_batch(obs, {"cycle": cycles}))
+    assert a.act(obs[3], {"cycle": 3}) == int(a.act_batch(obs[3:4], {"cycle": cycles[3:4]})[0])
     kicker = build_agent(KICKER, "kicker", env, 0, **SMALL)
     with pytest.raises(ValueError, match="format is not"):
         kicker.load(tmp_path / "a.ckpt")

@@ -59,7 +59,9 @@ class DeepKeeper(DeepLearner):
         return self.train_on(env_kwargs, kicker_shooter(kicker, games.games), trials, seed,
                              keep_records=True).records
 
-    def act_batch(self, observations: np.ndarray, cycles: np.ndarray) -> np.ndarray:
-        """Greedy actions of many games at once (a kicker learner's batched opponent)."""
-        x = with_clock(observations, cycles, self.blind, self.uses_clock)
+    def act_batch(self, observations: np.ndarray, infos: Mapping[str, Any]) -> np.ndarray:
+        """Greedy actions of many games at once (a kicker learner's batched opponent, the
+        batched engine's evaluations): the batched act of every player, its clock from
+        ``infos["cycle"]``."""
+        x = with_clock(observations, np.asarray(infos["cycle"]), self.blind, self.uses_clock)
         return self.q(x).argmax(axis=1)

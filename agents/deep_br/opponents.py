@@ -2,7 +2,7 @@
 games that start a trial, a keeper asked for every live game's action each cycle.
 
 An opponent that acts on a batch (``shots(n)`` for a kicker whose shots depend on nothing it
-sees, ``act_batch(observations, cycles)`` for a keeper) is asked once for all the games;
+sees, ``act_batch(observations, infos)`` for a keeper) is asked once for all the games;
 any other is asked game by game, with the single env's observation and info.
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from penaltyzoo.envs.batch_game import BatchedPenalty
-from penaltyzoo.sim.batched import layout as L
+from penaltyzoo.play.batch_acting import acts_in_batch
 from penaltyzoo.sim.state import SimState
 
 
@@ -40,8 +40,8 @@ def keeper_driver(keeper: Any, games: BatchedPenalty) -> Callable[[np.ndarray], 
     """``act(live)``: the keeper's action in every game (a valid filler where not ``live``)."""
     def act(live: np.ndarray) -> np.ndarray:
         obs = games.keeper_observations()
-        if callable(getattr(keeper, "act_batch", None)):
-            return np.asarray(keeper.act_batch(obs, games.sim.Z[L.CYCLE]), np.int64)
+        if acts_in_batch(keeper):
+            return np.asarray(keeper.act_batch(obs, games.infos("keeper")), np.int64)
         out, infos = np.zeros(games.n, np.int64), games.infos("keeper")
         for i in np.flatnonzero(live):
             out[i] = int(keeper.act(obs[i], info_row(infos, int(i))))
