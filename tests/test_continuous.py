@@ -113,7 +113,8 @@ def test_td3_finds_a_one_step_bandits_optimum():
     assert direction == pytest.approx(math.degrees(math.atan2(0.4, 0.3)), abs=8.0)
 
 
-def test_pdqn_finds_the_best_direction_and_its_power():
+@pytest.mark.parametrize("multipass", [False, True])
+def test_pdqn_finds_the_best_direction_and_its_power(multipass):
     """Direction +90 pays 1 - ((power - 70)/30)^2, direction -90 pays 0.5 whatever the power:
     the optimum is +90 at power 70 (worth 1), and the Q-network learns that value."""
     def reward(a):
@@ -121,7 +122,7 @@ def test_pdqn_finds_the_best_direction_and_its_power():
 
     agent = make_agent("pdqn", "keeper", directions=[-90.0, 90.0], learning_starts=100,
                        batch_size=64, reward_scale=1.0, hidden=[32, 32], param_lr=3e-3,
-                       epsilon_decay_trials=300, mirror=False)
+                       epsilon_decay_trials=300, mirror=False, multipass=multipass)
     agent.setup(bandit_context())
     play_bandit(agent, reward, 1200)
     power, direction = agent.act(np.zeros(1, np.float32), {})
@@ -134,6 +135,26 @@ def test_pdqn_finds_the_best_direction_and_its_power():
         q = agent.q_values(obs, agent.param_net(obs))[0]
     assert q[1].item() == pytest.approx(1.0, abs=0.1) and q[0].item() == pytest.approx(0.5,
                                                                                         abs=0.1)
+
+
+def test_multipass_pdqn_scores_a_direction_by_its_own_power_alone():
+    """MP-DQN: Q_k's gradient reaches direction k's power and no other (the single pass's
+    Q-network sees every power, so its Q_k moves with all of them)."""
+    import torch
+
+    grads = {}
+    for multipass in (False, True):
+        agent = make_agent("pdqn", "keeper", directions=[-90.0, 0.0, 90.0], mirror=False,
+                           multipass=multipass)
+        agent.setup(bandit_context())
+        x = torch.full((5, 3), 0.3, requires_grad=True)
+        q = agent.q_values(torch.zeros(5, 1), x)
+        assert q.shape == (5, 3)
+        grads[multipass] = torch.stack([
+            torch.autograd.grad(q[:, k].sum(), x, retain_graph=True)[0][0] for k in range(3)])
+    off = ~torch.eye(3, dtype=torch.bool)
+    assert grads[True][off].abs().max() == 0.0 and grads[True].diagonal().abs().min() > 0
+    assert grads[False][off].abs().min() > 0
 
 
 @pytest.mark.parametrize("spec", ["td3", "pdqn"])

@@ -47,6 +47,7 @@ class PDQNConfig:
     updates_per_step: int = _r(1, 100, 1)
     reward_scale: float = _r(1e-6, 1e6, 0.01)
     mirror: bool = True
+    multipass: bool = False                       # MP-DQN: Q_k sees only direction k's power
 
 
 def default_directions(preset: Any) -> tuple[float, ...]:
@@ -102,7 +103,14 @@ class PDQNKeeper(ContinuousLearner):
 
     def q_values(self, obs: torch.Tensor, x: torch.Tensor, target: bool = False
                  ) -> torch.Tensor:
-        return (self.q_target if target else self.q_net)(torch.cat([obs, x], dim=-1))
+        net = self.q_target if target else self.q_net
+        if not self.config.multipass:
+            return net(torch.cat([obs, x], dim=-1))
+        # one pass a direction, the other powers zeroed: Q_k's gradient reaches x_k alone
+        k = x.shape[-1]
+        xs = x.unsqueeze(-2) * torch.eye(k)                        # [..., pass, power]
+        o = obs.unsqueeze(-2).expand(*obs.shape[:-1], k, obs.shape[-1])
+        return net(torch.cat([o, xs], dim=-1)).diagonal(dim1=-2, dim2=-1)
 
     # ------------------------------------------------------------------ acting
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
