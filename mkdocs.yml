@@ -74,3 +74,4 @@ nav:
       - Side bias: results/side-bias.md
       - Future work: results/future-work.md
       - League self-play: results/league.md
+      - "Note: P-DQN's collapse": notes/pdqn-collapse.md
