@@ -157,6 +157,30 @@ def test_multipass_pdqn_scores_a_direction_by_its_own_power_alone():
     assert grads[False][off].abs().min() > 0
 
 
+@pytest.mark.parametrize("double", [False, True])
+def test_pdqn_double_values_the_online_nets_direction_with_the_target(double):
+    """One stored transition (r = 0, gamma = 1): the Q-loss is (Q - y)^2 with y the target Q at
+    the online nets' best direction (double) or the target's max over directions."""
+    import torch
+
+    agent = make_agent("pdqn", "keeper", directions=[-90.0, 0.0, 90.0], mirror=False, gamma=1.0,
+                       batch_size=4, learning_starts=10**6, double=double)
+    agent.setup(bandit_context())
+    with torch.no_grad():
+        for w in agent.q_target.parameters():
+            w.add_(torch.randn(w.shape, generator=torch.Generator().manual_seed(3)))
+    obs, nxt = np.zeros(1, np.float32), np.ones(1, np.float32)
+    agent.replay.add(obs=obs, k=1, x=np.zeros(3, np.float32), r=0.0, next_obs=nxt, done=0.0)
+    o, n = torch.zeros(1, 1), torch.ones(1, 1)
+    with torch.no_grad():
+        q = agent.q_values(o, torch.zeros(1, 3))[0, 1].item()
+        target_q = agent.q_values(n, agent.param_target(n), True)[0]
+        online_best = int(agent.q_values(n, agent.param_net(n))[0].argmax())
+    assert online_best != int(target_q.argmax())       # the two rules differ here
+    y = target_q[online_best].item() if double else target_q.max().item()
+    assert agent.update()["q_loss"] == pytest.approx((q - y) ** 2, rel=1e-5)
+
+
 @pytest.mark.parametrize("spec", ["td3", "pdqn"])
 def test_learners_refuse_bad_options_and_a_discrete_set(spec):
     with pytest.raises(ValueError, match="unknown option"):

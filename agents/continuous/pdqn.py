@@ -48,6 +48,7 @@ class PDQNConfig:
     reward_scale: float = _r(1e-6, 1e6, 0.01)
     mirror: bool = True
     multipass: bool = False                       # MP-DQN: Q_k sees only direction k's power
+    double: bool = False                          # the target's direction by the online nets
 
 
 def default_directions(preset: Any) -> tuple[float, ...]:
@@ -144,7 +145,12 @@ class PDQNKeeper(ContinuousLearner):
         # the Q-network: Q-learning at the target networks' parameters
         with torch.no_grad():
             next_q = self.q_values(b["next_obs"], self.param_target(b["next_obs"]), True)
-            target = b["r"] + c.gamma * (1.0 - b["done"]) * next_q.max(dim=1).values
+            if c.double:    # double Q-learning: the online nets choose, the targets value
+                best = self.q_values(b["next_obs"], self.param_net(b["next_obs"])).argmax(1)
+                next_v = next_q.gather(1, best[:, None]).squeeze(1)
+            else:
+                next_v = next_q.max(dim=1).values
+            target = b["r"] + c.gamma * (1.0 - b["done"]) * next_v
         q = self.q_values(b["obs"], b["x"]).gather(1, b["k"].long()[:, None]).squeeze(1)
         q_loss = F.mse_loss(q, target)
         self.q_opt.zero_grad()
