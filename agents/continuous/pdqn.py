@@ -9,6 +9,8 @@ powers.  The Q-network learns by Q-learning's target ``r + gamma * max_k Q'(s', 
 the parameter network climbs ``sum_k Q(s, x(s))_k`` with the Q-network held fixed.
 Exploration: epsilon-greedy over directions (linear decay over ``epsilon_decay_trials``),
 Gaussian noise on the powers.  Mirror augmentation maps direction ``d`` to ``-d``.
+``multipass`` (MP-DQN: Q_k reads direction k's power alone) and ``double`` (double Q-learning's
+target) fix the held-out collapses of the plain P-DQN: docs/notes/pdqn-collapse.md.
 """
 
 from __future__ import annotations
