@@ -9,6 +9,8 @@ powers.  The Q-network learns by Q-learning's target ``r + gamma * max_k Q'(s', 
 the parameter network climbs ``sum_k Q(s, x(s))_k`` with the Q-network held fixed.
 Exploration: epsilon-greedy over directions (linear decay over ``epsilon_decay_trials``),
 Gaussian noise on the powers.  Mirror augmentation maps direction ``d`` to ``-d``.
+``multipass`` (MP-DQN: Q_k reads direction k's power alone) and ``double`` (double Q-learning's
+target) fix the held-out collapses of the plain P-DQN: docs/notes/pdqn-collapse.md.
 """
 
 from __future__ import annotations
@@ -47,6 +49,8 @@ class PDQNConfig:
     updates_per_step: int = _r(1, 100, 1)
     reward_scale: float = _r(1e-6, 1e6, 0.01)
     mirror: bool = True
+    multipass: bool = False                       # MP-DQN: Q_k sees only direction k's power
+    double: bool = False                          # the target's direction by the online nets
 
 
 def default_directions(preset: Any) -> tuple[float, ...]:
@@ -102,7 +106,14 @@ class PDQNKeeper(ContinuousLearner):
 
     def q_values(self, obs: torch.Tensor, x: torch.Tensor, target: bool = False
                  ) -> torch.Tensor:
-        return (self.q_target if target else self.q_net)(torch.cat([obs, x], dim=-1))
+        net = self.q_target if target else self.q_net
+        if not self.config.multipass:
+            return net(torch.cat([obs, x], dim=-1))
+        # one pass a direction, the other powers zeroed: Q_k's gradient reaches x_k alone
+        k = x.shape[-1]
+        xs = x.unsqueeze(-2) * torch.eye(k)                        # [..., pass, power]
+        o = obs.unsqueeze(-2).expand(*obs.shape[:-1], k, obs.shape[-1])
+        return net(torch.cat([o, xs], dim=-1)).diagonal(dim1=-2, dim2=-1)
 
     # ------------------------------------------------------------------ acting
     def act(self, observation: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
@@ -136,7 +147,12 @@ class PDQNKeeper(ContinuousLearner):
         # the Q-network: Q-learning at the target networks' parameters
         with torch.no_grad():
             next_q = self.q_values(b["next_obs"], self.param_target(b["next_obs"]), True)
-            target = b["r"] + c.gamma * (1.0 - b["done"]) * next_q.max(dim=1).values
+            if c.double:    # double Q-learning: the online nets choose, the targets value
+                best = self.q_values(b["next_obs"], self.param_net(b["next_obs"])).argmax(1)
+                next_v = next_q.gather(1, best[:, None]).squeeze(1)
+            else:
+                next_v = next_q.max(dim=1).values
+            target = b["r"] + c.gamma * (1.0 - b["done"]) * next_v
         q = self.q_values(b["obs"], b["x"]).gather(1, b["k"].long()[:, None]).squeeze(1)
         q_loss = F.mse_loss(q, target)
         self.q_opt.zero_grad()
