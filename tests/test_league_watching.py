@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
+from penaltyzoo.analysis.report_kit import render_markdown
 from penaltyzoo.league.equilibrium.exploitability import measure_league, nash_conv_table
-from penaltyzoo.league.reports.exploitability_report import league_eval_blocks
+from penaltyzoo.league.reports.exploitability_report import answer_lines, league_eval_blocks
 from penaltyzoo.league.reports.report import write_league_report
 from penaltyzoo.league.reports.report_equilibrium import reads_shots
 from penaltyzoo.league.reports.verdict import reference_value, shipped_doc
@@ -22,6 +23,7 @@ from penaltyzoo.play.records import read_records
 from penaltyzoo.studies.league.study import nash_conv_curve, study_config
 from penaltyzoo.train.config import config_to_dict, dump_toml
 from tests.test_league import TINY_DQN
+from tests.test_numbers import check
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "configs" / "league-watching-small.toml"
@@ -105,6 +107,11 @@ def test_league_eval_on_a_waiting_kicker_ranges_over_the_timed_strategies(made_w
     assert t["kicker_best_shot"] in m["shots"]
     text = "\n".join(str(b) for b in league_eval_blocks(m, t))
     assert "every timed strategy of a kicker that may wait" in text
+    # the report of this measurement reads at a glance: its answer first, numbers formatted
+    report = "\n".join(["# league-eval", "", *answer_lines(t), "",
+                        render_markdown(league_eval_blocks(m, t))])
+    check(report, "NashConv **")
+    assert " pts" in report
 
 
 def test_the_study_finds_watchings_v_grid_and_skips_the_shot_read_curve(tmp_path):

@@ -9,6 +9,7 @@ import re
 import pytest
 
 from penaltyzoo.analysis import numbers
+from penaltyzoo.analysis.numbers import RETIRED_TERMS
 from penaltyzoo.analysis.report import RunData, write_report
 from penaltyzoo.league.reports.report import write_league_report
 from tests.synthetic import make_records
@@ -73,3 +74,18 @@ def test_the_league_report_writes_no_raw_float_and_opens_with_its_answer(tmp_pat
     answer = "\n".join(md.splitlines()[:10])
     assert "League value" in answer and "exploitability" in answer
     assert "pts" in answer and " pp" not in md
+
+
+# NashConv or an exploitability followed by a number in percent, within a few characters
+IN_PERCENT = re.compile(r"(?i)(nashconv|exploitability)\W{0,4}[-+]?\d+(\.\d+)?%")
+
+
+def check(text: str, answer: str | None = None) -> None:
+    """No raw float, no retired term, no exploitability in %; ``answer`` in the first ten
+    lines."""
+    assert not raw_floats(text), raw_floats(text)[:5]
+    for term in RETIRED_TERMS:
+        assert term not in text, term
+    assert not IN_PERCENT.search(text), IN_PERCENT.search(text).group(0)
+    if answer is not None:
+        assert answer in "\n".join(text.splitlines()[:10]), text[:800]

@@ -5,18 +5,14 @@ points, never in %), and opens with its answer in its first ten lines."""
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from penaltyzoo.analysis.numbers import RETIRED_TERMS
 from penaltyzoo.analysis.report_kit import render_markdown
 from penaltyzoo.core.provenance import provenance
 from penaltyzoo.core.report_header import read_header
-from penaltyzoo.league.equilibrium.exploitability import measure_league, nash_conv_table
-from penaltyzoo.league.reports.exploitability_report import answer_lines, league_eval_blocks
 from penaltyzoo.league.reports.game_value_report import game_value_blocks
 from penaltyzoo.league.reports.verdict import verdict_lines
 from penaltyzoo.studies import side_bias
@@ -31,26 +27,10 @@ from penaltyzoo.studies.thesis.plan import study_plan
 from penaltyzoo.studies.thesis.results import Results
 from tests.test_held_out import _side_bias_rows
 from tests.test_league_verdict import tiny_game
-from tests.test_league_watching import made_watching_league  # noqa: F401 (a fixture)
-from tests.test_numbers import raw_floats
+from tests.test_numbers import check
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 LONG = 0.9666666666666667                         # a float printed raw gives itself away
-# NashConv or an exploitability followed by a number in percent, within a few characters
-IN_PERCENT = re.compile(r"(?i)(nashconv|exploitability)\W{0,4}[-+]?\d+(\.\d+)?%")
-
-
-def check(text: str, answer: str | None = None) -> None:
-    """No raw float, no retired term, no exploitability in %; ``answer`` in the first ten
-    lines."""
-    assert not raw_floats(text), raw_floats(text)[:5]
-    for term in RETIRED_TERMS:
-        assert term not in text, term
-    assert not IN_PERCENT.search(text), IN_PERCENT.search(text).group(0)
-    if answer is not None:
-        assert answer in "\n".join(text.splitlines()[:10]), text[:800]
-
-
 def test_the_checks_fail_on_what_they_must():
     for bad in ("rate 0.9666666666666667", "the non-goal rate", "NashConv 3 pp",
                 "exploitability 2.1%", "NashConv **4.5%**"):
@@ -155,12 +135,3 @@ def test_a_games_page_and_the_league_verdict():
     check("\n".join(verdict_lines(summary, gv)))
 
 
-@pytest.mark.slow      # the measurement of test_league_watching again: minutes on a loaded machine
-def test_the_league_eval_report(made_watching_league):  # noqa: F811 (the fixture)
-    m = measure_league(made_watching_league, shot_trials=4, plan_trials=2, mixture_trials=10,
-                       dqn_trials=0, progress=False)
-    t = nash_conv_table(m, draws=20)
-    text = "\n".join(["# league-eval", "", *answer_lines(t), "",
-                      render_markdown(league_eval_blocks(m, t))])
-    check(text, "NashConv **")
-    assert " pts" in text
