@@ -10,6 +10,8 @@ never after a terminal transition; a truncated one is bootstrapped.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 
@@ -53,3 +55,11 @@ class BatchReplay:
         discounts = np.full(batch, self.gamma, np.float32)
         return (self.obs[idx], self.actions[idx], self.rewards[idx], self.next_obs[idx],
                 self.terminated[idx], discounts)
+
+    def train(self, learner: Any, settings: Any, batch_size: int) -> None:
+        """``settings.updates_per_step`` updates of ``learner`` from this replay, once it holds
+        at least the warm-up and a batch."""
+        if len(self) < max(settings.warmup, batch_size):
+            return
+        for _ in range(settings.updates_per_step):
+            learner.update(self)

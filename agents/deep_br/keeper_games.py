@@ -44,6 +44,17 @@ class Tally:
         self.order.append(trial)
         self.records.append(record)
 
+    def count(self, games: BatchedPenalty, trial_of: np.ndarray, ended: np.ndarray, seed: int,
+              keep: bool) -> None:
+        """The trials of the games ``ended`` (each the trial ``trial_of[i]``), their records
+        kept (each with its seed) if ``keep``."""
+        for i in ended:
+            trial = int(trial_of[i])
+            if keep:
+                self.keep(trial, {"seed": trial_seed(seed, trial), **games.record(int(i))})
+            self.saves += int(keeper_won(OUTCOMES[int(games.sim.outcome[i])]))
+            self.trials += 1
+
     def in_order(self) -> Tally:
         """The records in trial order (games end in any order)."""
         self.records = [self.records[k] for k in np.argsort(self.order, kind="stable")]
@@ -115,9 +126,9 @@ class KeeperGames:
                 live = np.flatnonzero(active)
                 self.replay.add(x[live], action[live], reward[live] * self.config.reward_scale,
                                 self.features()[live], term[live])
-                self._update()
+                self.replay.train(self.learner, self.settings, self.config.batch_size)
             ended = np.flatnonzero(active & (term | trunc))
-            self._count(ended, tally, seed, keep_records)
+            tally.count(self.games, self.trial_of, ended, seed, keep_records)
             again = ended[:max(0, trials - started)]
             active[ended] = False
             if len(again):
@@ -138,20 +149,6 @@ class KeeperGames:
         hold[pick] = self.rng.integers(self.n_actions, size=len(pick))
         until[pick] = self.rng.integers(1, self.blind + 1, size=len(pick))
 
-    def _count(self, ended: np.ndarray, tally: Tally, seed: int, keep: bool) -> None:
-        for i in ended:
-            outcome = OUTCOMES[int(self.games.sim.outcome[i])]
-            if keep:
-                tally.keep(int(self.trial_of[i]), {"seed": trial_seed(seed, int(
-                    self.trial_of[i])), **self.games.record(int(i))})
-            tally.saves += int(keeper_won(outcome))
-            tally.trials += 1
-
-    def _update(self) -> None:
-        if len(self.replay) < max(self.settings.warmup, self.config.batch_size):
-            return
-        for _ in range(self.settings.updates_per_step):
-            self.learner.update(self.replay)
 
 
 def obs_dim(games: BatchedPenalty, clock: bool) -> int:

@@ -20,7 +20,6 @@ from penaltyzoo.agents.deep_br.settings import BatchSettings, epsilon_at
 from penaltyzoo.agents.dqn.config import DQNConfig
 from penaltyzoo.agents.dqn.learner import Learner
 from penaltyzoo.agents.dqn.network import numpy_forward
-from penaltyzoo.core.outcomes import OUTCOMES, keeper_won
 from penaltyzoo.core.seeds import trial_seed
 from penaltyzoo.envs.batch_game import BatchedPenalty
 
@@ -77,8 +76,8 @@ class KickerGames:
                 self.replay.add(x, self.shot[ended], kicker_r[ended] * self.config.reward_scale,
                                 x, np.ones(len(ended), np.bool_))
             if learn:
-                self._update()
-            self._count(ended, tally, seed, keep_records)
+                self.replay.train(self.learner, self.settings, self.config.batch_size)
+            tally.count(self.games, self.trial_of, ended, seed, keep_records)
             again = ended[:max(0, trials - started)]
             active[ended] = False
             if len(again):
@@ -90,17 +89,3 @@ class KickerGames:
 
     def _eps(self, learn: bool, done: int) -> float:
         return epsilon_at(self.settings, self.played + done) if learn else 0.0
-
-    def _count(self, ended: np.ndarray, tally: Tally, seed: int, keep: bool) -> None:
-        for i in ended:
-            if keep:
-                tally.keep(int(self.trial_of[i]), {"seed": trial_seed(seed, int(
-                    self.trial_of[i])), **self.games.record(int(i))})
-            tally.saves += int(keeper_won(OUTCOMES[int(self.games.sim.outcome[i])]))
-            tally.trials += 1
-
-    def _update(self) -> None:
-        if len(self.replay) < max(self.settings.warmup, self.config.batch_size):
-            return
-        for _ in range(self.settings.updates_per_step):
-            self.learner.update(self.replay)
